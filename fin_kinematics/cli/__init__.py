@@ -1,0 +1,47 @@
+"""The ``fin-kinematics`` command: one subcommand per module of this package.
+
+Angles on the command line and in reports are in degrees, lengths in mm; the Python API is SI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from ..errors import FinError
+
+#: Subcommand modules; each defines ``register(subparsers)``, which sets ``func(args) -> int``.
+COMMANDS = ("solve", "urdf")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``fin-kinematics solve: error: ...`` and exit status 2."""
+
+    def error(self, message: str):  # noqa: D102
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="fin-kinematics", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for name in COMMANDS:
+        importlib.import_module(f"{__name__}.{name}").register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except FinError as exc:
+        print(f"fin-kinematics {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"fin-kinematics {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,35 @@
+"""SI to the CLI's units (degrees, mm), and a FinState as one report object."""
+
+from __future__ import annotations
+
+import math
+
+from ..state import FinState
+
+DEG = 180.0 / math.pi
+MM = 1e3
+
+
+def to_report_unit(value: float, unit: str) -> tuple[float, str]:
+    """(value, unit) with rad shown in deg and m in mm."""
+    return (value * MM, "mm") if unit == "m" else (value * DEG, "deg")
+
+
+def state_report(s: FinState) -> dict:
+    """A solved state in degrees and mm, ready for JSON."""
+    limits = {}
+    for name, c in s.limits.items():
+        f, unit = to_report_unit(1.0, c.limit.unit)
+        limits[name] = {"value": c.value * f, "lower": c.limit.lower * f,
+                        "upper": c.limit.upper * f, "margin": c.margin * f, "unit": unit,
+                        "ok": c.ok, "description": c.limit.description}
+    return {
+        "theta_1_deg": s.theta_1 * DEG, "theta_5_deg": s.theta_5 * DEG, "psi_deg": s.psi * DEG,
+        "theta_2_deg": s.theta_2 * DEG, "dz_3_mm": s.dz_3 * MM, "dz_4_mm": s.dz_4 * MM,
+        "dz_4_spin_deg": s.spin * DEG, "alpha_deg": s.alpha * DEG, "alpha_1_deg": s.alpha_1 * DEG,
+        "beta_deg": s.beta * DEG, "ball_tilt_deg": s.ball_tilt * DEG,
+        "ball_tilt_spin_locked_deg": s.ball_tilt_locked * DEG,
+        "tip_mm": [float(v) * MM for v in s.tip], "residual_m": s.residual,
+        "iterations": s.iterations, "feasible": s.feasible, "violations": s.violations,
+        "limits": limits,
+    }

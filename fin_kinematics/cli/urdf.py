@@ -1,0 +1,32 @@
+"""``fin-kinematics urdf [NAME:=VALUE ...] -o FILE``: a variant of the fin, with its meshes."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..description.generate import write_variant
+from ..errors import FinValueError
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "urdf", help="write a URDF variant (NAME:=VALUE xacro args) with its meshes",
+        description="Render urdf/fin.urdf.xacro with NAME:=VALUE args (SI units: m, rad, kg/m^3; "
+                    "any parameter of urdf/fin_parameters.xacro, plus prefix and side). Meshes and "
+                    "inertials are regenerated for the variant into DIR/meshes next to FILE.")
+    p.add_argument("assignments", nargs="*", metavar="NAME:=VALUE")
+    p.add_argument("-o", "--output", required=True, type=Path, metavar="FILE")
+    p.set_defaults(func=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    values: dict[str, str] = {}
+    for a in args.assignments:
+        name, sep, value = a.partition(":=")
+        if not sep or not name:
+            raise FinValueError(f"argument {a!r} is not of the form NAME:=VALUE")
+        values[name] = value
+    written = write_variant(values, args.output)
+    print(f"wrote {args.output} and {len(written) - 1} mesh files under {args.output.parent / 'meshes'}")
+    return 0

@@ -1,0 +1,1 @@
+"""The fin's description: xacro parameters, meshes, inertials and the rendered URDF."""

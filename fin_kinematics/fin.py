@@ -1,0 +1,173 @@
+"""The fin: its open tree in Pinocchio, the loop closure, the limits, and the inverse kinematics.
+
+>>> import fin_kinematics as fk
+>>> fin = fk.load()
+>>> s = fin.inverse(alpha=0.5, beta=0.3)      # rad
+>>> s.theta_1, s.theta_5, s.dz_4, s.tip
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .ball_joint import ball_tilt
+from .closure import LoopClosure
+from .description.urdf import read_ball_constraint
+from .errors import DescriptionError, FinValueError
+from .inverse import servo_angles
+from .limits import Limits, raise_if_violated
+from .paths import URDF_PATH
+from .state import FinState
+from .validation import finite_number
+
+#: Joints of the open tree, in the order of Fin.model's configuration q.
+JOINTS = ("theta_1", "psi_1", "theta_2", "dz_3", "theta_5", "dz_4", "dz_4_spin")
+FRAMES = ("fin_tip", "ball_m", "ball_n")
+
+
+class Fin:
+    """One fin, built from URDF text.
+
+    Args:
+        urdf_xml: the fin's URDF (``urdf/fin.urdf`` or a variant rendered from the xacro).
+        prefix: the prefix of the fin's joint and frame names (xacro arg ``prefix``).
+        urdf_path: where the URDF came from, for meshes and messages.
+
+    Attributes:
+        model: the open tree in Pinocchio with the compliant coupling honoured
+            (``mimic=True``: psi_2 = psi_3 = psi_1, Psi = 3 psi_1).
+        closure: the ball joint m = n as a Pinocchio constraint, with its Newton solver.
+        limits: servo ranges, Psi, dz_3, dz_4 and the ball tilt, from the URDF.
+        l0, L1: joint V's distance behind joint I and the lateral link's length [m], read from
+            the model (used by the inverse kinematics, eqs. 22-25).
+    """
+
+    def __init__(self, urdf_xml: str, *, prefix: str = "", urdf_path: Path | None = None):
+        self.urdf_xml = urdf_xml
+        self.urdf_path = urdf_path
+        self.prefix = prefix
+        self.model = pin.buildModelFromXML(urdf_xml, mimic=True)
+        self.data = self.model.createData()
+        self.ball = read_ball_constraint(urdf_xml)
+        self.closure = LoopClosure(pin.buildModelFromXML(urdf_xml), self.ball, prefix)
+        self.limits = Limits.from_model(self.model, self.ball.max_tilt, prefix)
+        m = self.model
+        for n in JOINTS:
+            if not m.existJointName(prefix + n):
+                raise DescriptionError(f"the fin URDF has no joint {prefix + n!r}")
+        self._iq = {n: m.idx_qs[m.getJointId(prefix + n)] for n in JOINTS}
+        self._frame = {}
+        for n in FRAMES:
+            if not m.existFrame(prefix + n):
+                raise DescriptionError(f"the fin URDF has no frame {prefix + n!r}")
+            self._frame[n] = m.getFrameId(prefix + n)
+        j1, j5, j2 = (m.getJointId(prefix + n) for n in ("theta_1", "theta_5", "theta_2"))
+        self.l0 = float(np.linalg.norm(m.jointPlacements[j5].translation
+                                       - m.jointPlacements[j1].translation))
+        self.L1 = float(np.linalg.norm(m.jointPlacements[j2].translation))
+        lc = self.closure
+        self._spin_iv = lc._iv_spin
+
+    # -- loading ---------------------------------------------------------------------------------
+    @classmethod
+    def from_urdf(cls, path: str | Path, prefix: str = "") -> "Fin":
+        path = Path(path)
+        if not path.is_file():
+            raise FinValueError(f"URDF file {str(path)!r} does not exist")
+        return cls(path.read_text(), prefix=prefix, urdf_path=path.resolve())
+
+    # -- configurations ----------------------------------------------------------------------------
+    def configuration(self, theta_1: float = 0.0, theta_5: float = 0.0, psi: float = 0.0,
+                      theta_2: float = 0.0, dz_3: float = 0.0, dz_4: float = 0.0,
+                      spin: float = 0.0) -> np.ndarray:
+        """The open tree's q (any values, the loop need not be closed). SI units."""
+        q = pin.neutral(self.model)
+        for n, v in (("theta_1", theta_1), ("theta_5", theta_5), ("psi_1", psi / 3.0),
+                     ("theta_2", theta_2), ("dz_3", dz_3), ("dz_4", dz_4), ("dz_4_spin", spin)):
+            q[self._iq[n]] = v
+        return q
+
+    def frame_placement(self, q: np.ndarray, frame: str = "fin_tip") -> pin.SE3:
+        """World placement of ``frame`` (a URDF link or joint name, prefix optional) at ``q``."""
+        name = frame if self.model.existFrame(frame) else self.prefix + frame
+        if not self.model.existFrame(name):
+            raise FinValueError(f"no frame {frame!r} in the fin model")
+        q = np.asarray(q, dtype=float)
+        if q.shape != (self.model.nq,):
+            raise FinValueError(f"q must have shape ({self.model.nq},), got {q.shape}")
+        pin.forwardKinematics(self.model, self.data, q)
+        return pin.updateFramePlacement(self.model, self.data, self.model.getFrameId(name)).copy()
+
+    def frame_position(self, q: np.ndarray, frame: str = "fin_tip") -> np.ndarray:
+        """World position of ``frame`` at ``q`` [m]."""
+        return self.frame_placement(q, frame).translation.copy()
+
+    # -- the closed loop -------------------------------------------------------------------------
+    def solve(self, theta_1: float, theta_5: float, psi: float = 0.0, *,
+              warm: FinState | None = None, check_limits: bool = True) -> FinState:
+        """Close the loop for servo angles ``theta_1``, ``theta_5`` and bend ``psi`` [rad].
+
+        ``warm``: a nearby solved state to start Newton from (trajectories). Raises
+        :class:`LimitError` when a limit is broken (``check_limits=False`` returns the flagged
+        state instead), :class:`ClosureError` when Newton does not converge, and
+        :class:`FinValueError` for NaN, infinite or non-numeric input or
+        ``|theta_5 - theta_1| >= 90 deg``, where the loop cannot close.
+        """
+        theta_1 = finite_number("theta_1", theta_1, "rad")
+        theta_5 = finite_number("theta_5", theta_5, "rad")
+        psi = finite_number("psi", psi, "rad")
+        delta = theta_5 - theta_1
+        if not abs(delta) < 0.5 * math.pi:
+            raise FinValueError(
+                f"theta_5 - theta_1 = {delta:.6g} rad ({math.degrees(delta):.3f} deg) must lie in "
+                f"(-90, 90) deg: the rear link cannot reach the connector beyond")
+        guess = (warm.theta_2, warm.dz_3, warm.dz_4) if warm is not None else (0.0, 0.0, 0.0)
+        sol = self.closure.solve(theta_1, theta_5, guess)
+        # the closure's data holds the converged loop with the spin at 0: read the ball's frames
+        cdata, ldata = self.closure.constraint_data, self.closure.data
+        u = cdata.oMc2.rotation[:, 2]
+        b = cdata.oMc1.rotation[:, 2]
+        s = ldata.J[3:6, self._spin_iv].copy() if self._spin_iv is not None else None
+        tilt = ball_tilt(u, b, s)
+
+        q = self.configuration(theta_1, theta_5, psi, sol.theta_2, sol.dz_3, sol.dz_4, tilt.spin)
+        pin.forwardKinematics(self.model, self.data, q)
+        tip = pin.updateFramePlacement(self.model, self.data, self._frame["fin_tip"]) \
+            .translation.copy()
+        checks = self.limits.check({"theta_1": theta_1, "theta_5": theta_5, "psi": psi,
+                                    "dz_3": sol.dz_3, "dz_4": sol.dz_4, "ball_tilt": tilt.tilt})
+        state = FinState(theta_1, theta_5, psi, sol.theta_2, sol.dz_3, sol.dz_4, tilt.spin, q, tip,
+                         sol.residual, sol.iterations, tilt.tilt, tilt.tilt_locked, checks)
+        if check_limits:
+            raise_if_violated(checks, state)
+        return state
+
+    def inverse(self, alpha: float, beta: float, k: float = 1.0, *,
+                warm: FinState | None = None, check_limits: bool = True) -> FinState:
+        """The fin for flap ``alpha`` and pitch ``beta`` [rad]; ``k`` is the flap's share on the
+        spatial mechanism (eq. 27; ``k = 1``: the 2-DoF fin, Psi = 0). See :meth:`solve`."""
+        t = servo_angles(alpha, beta, k, self.l0, self.L1)
+        return self.solve(t.theta_1, t.theta_5, t.psi, warm=warm, check_limits=check_limits)
+
+
+def load(urdf: str | Path | None = None, *, prefix: str = "", **xacro_args: object) -> Fin:
+    """The packaged default fin; or the fin of a URDF file; or a variant of the xacro.
+
+    >>> load()                       # urdf/fin.urdf
+    >>> load("my_fin.urdf")          # any fin URDF
+    >>> load(L1=0.12, l0=0.15)       # urdf/fin.urdf.xacro with these args (SI units)
+    """
+    if urdf is not None:
+        if xacro_args:
+            raise FinValueError("give either a URDF path or xacro args, not both")
+        return Fin.from_urdf(urdf, prefix=prefix)
+    if not xacro_args and not prefix:
+        return Fin.from_urdf(URDF_PATH)
+    from .description.xacro import render
+    if prefix:
+        xacro_args["prefix"] = prefix
+    return Fin(render(xacro_args), prefix=prefix)

@@ -1,0 +1,26 @@
+"""Where the fin's description files live: in a source checkout and in an installed wheel."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+_PACKAGE = Path(__file__).resolve().parent
+
+
+def _data_root() -> Path:
+    # An installed wheel carries urdf/ and meshes/ inside the package (see pyproject.toml);
+    # a source checkout (and an editable install) has them at the repository's top level.
+    packaged = _PACKAGE / "_data"
+    if (packaged / "urdf").is_dir():
+        return packaged
+    return _PACKAGE.parent
+
+
+DATA_ROOT = _data_root()
+URDF_DIR = DATA_ROOT / "urdf"
+MESH_DIR = DATA_ROOT / "meshes"
+XACRO_PATH = URDF_DIR / "fin.urdf.xacro"  # the robot: one fin, args -> macro
+MACRO_PATH = URDF_DIR / "fin.xacro"  # the `fin` macro, for users' own robots
+PARAMETERS_PATH = URDF_DIR / "fin_parameters.xacro"  # every default, in SI units
+INERTIALS_PATH = URDF_DIR / "fin_inertials.xacro"  # generated from the meshes
+URDF_PATH = URDF_DIR / "fin.urdf"  # generated from XACRO_PATH with default args
