@@ -1,0 +1,282 @@
+"""Visual/collision meshes of the fin's links, built with trimesh from the xacro parameters.
+
+Units: metres and kg/m^3.  Every mesh is expressed in its own link's frame (as in ``fin.xacro``),
+for the LEFT fin at rest (REP 103: x forward along the motor axis, y toward the left fin's tip,
+z up); :func:`mirror` makes the right fin's meshes.  A link is a list of :class:`Part`s, each a
+closed (watertight) body or set of bodies of one material; parts of one link do not overlap, so
+their mass properties add up.  Every dimension comes from ``urdf/fin_parameters.xacro``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from trimesh.exchange.stl import export_stl
+
+from ..errors import FinValueError
+
+#: Facets around a cylinder, stations along each side of the NACA section and along the tip plate,
+#: subdivisions of the icospheres: the mesh resolution (not dimensions).
+CYLINDER_SECTIONS = 32
+FOIL_STATIONS = 32
+TIP_STATIONS = 40
+SPHERE_SUBDIVISIONS = 2
+#: Vertices are rounded to this grid [m], so meshes and STL bytes do not carry round-off noise.
+GRID = 1e-7
+
+#: The links, in the order of ``fin.xacro``.
+LINKS = ("fin_base", "lateral_link", "connector_sleeve", "connector", "rear_crank", "rear_slide",
+         "rear_link", "compliant_1", "compliant_2", "compliant_3")
+
+#: Shape parameters that must be strictly positive (the kinematic ones are checked on resolve).
+_SHAPE = ("leading_edge", "H3_petg", "sheet_width", "rib_size", "rib_pitch", "servo_length",
+          "servo_width", "servo_height", "shaft_diameter", "hub_diameter", "hub_length",
+          "rod_diameter", "sleeve_diameter", "ball_diameter", "ball_housing_diameter",
+          "connector_sleeve_end", "connector_rod_start", "rear_sleeve_end", "rear_rod_start")
+
+# Rotations taking the z axis of trimesh's primitives onto x or y (cyclic permutations, det = +1).
+_ONTO = {"x": np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
+         "y": np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]),
+         "z": np.eye(3)}
+_AXIS = {"x": 0, "y": 1, "z": 2}
+
+
+@dataclass(frozen=True)
+class Part:
+    """One material body of a link: a closed mesh [m] in the link frame and its density [kg/m^3]."""
+
+    name: str
+    mesh: trimesh.Trimesh
+    density: float
+
+
+def _closed(vertices: np.ndarray, faces: np.ndarray) -> trimesh.Trimesh:
+    """A mesh with its vertices on the :data:`GRID` and its faces wound outward."""
+    mesh = trimesh.Trimesh(np.round(np.asarray(vertices, dtype=float) / GRID) * GRID + 0.0,
+                           np.asarray(faces, dtype=np.int64), process=False)
+    if mesh.volume < 0.0:
+        mesh = trimesh.Trimesh(mesh.vertices, mesh.faces[:, ::-1], process=False)
+    return mesh
+
+
+def _concatenate(meshes: list[trimesh.Trimesh]) -> trimesh.Trimesh:
+    """The meshes as one mesh of separate bodies (no vertex merging, no boolean union)."""
+    offsets = np.cumsum([0] + [len(m.vertices) for m in meshes[:-1]])
+    return trimesh.Trimesh(np.vstack([m.vertices for m in meshes]),
+                           np.vstack([m.faces + o for m, o in zip(meshes, offsets)]),
+                           process=False)
+
+
+def _tube(axis: str, start: float, end: float, radius: float,
+          bore: float = 0.0) -> trimesh.Trimesh:
+    """A cylinder (``bore`` = 0) or a tube on a coordinate axis, from ``start`` to ``end``."""
+    if bore > 0.0:
+        base = trimesh.creation.annulus(bore, radius, end - start, sections=CYLINDER_SECTIONS)
+    else:
+        base = trimesh.creation.cylinder(radius, end - start, sections=CYLINDER_SECTIONS)
+    vertices = (base.vertices + [0.0, 0.0, 0.5 * (start + end)]) @ _ONTO[axis].T
+    return _closed(vertices, base.faces)
+
+
+def _box(lower: tuple[float, float, float], upper: tuple[float, float, float]) -> trimesh.Trimesh:
+    """An axis-aligned box between two corners."""
+    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    base = trimesh.creation.box(extents=hi - lo)
+    return _closed(base.vertices + 0.5 * (lo + hi), base.faces)
+
+
+def _sphere(center: tuple[float, float, float], radius: float,
+            hollow: float = 0.0) -> trimesh.Trimesh:
+    """A ball, or a spherical shell of inner radius ``hollow`` (an inward-facing inner sphere)."""
+    outer = trimesh.creation.icosphere(SPHERE_SUBDIVISIONS, radius)
+    vertices, faces = outer.vertices, outer.faces
+    if hollow > 0.0:
+        inner = trimesh.creation.icosphere(SPHERE_SUBDIVISIONS, hollow)
+        vertices = np.vstack([vertices, inner.vertices])
+        faces = np.vstack([faces, inner.faces[:, ::-1] + len(outer.vertices)])
+    return _closed(vertices + np.asarray(center, dtype=float), faces)
+
+
+def _prism(lower: np.ndarray, upper: np.ndarray, plane: str, start: float,
+           end: float) -> trimesh.Trimesh:
+    """A flat section extruded along the third axis from ``start`` to ``end``.
+
+    The section lies in ``plane`` (two axis names, "uv") between the chains ``lower`` and
+    ``upper`` ((n, 2) points (u, v) at the same increasing u, lower v < upper v); where both chains
+    meet (equal points, e.g. a pointed leading edge) they share a vertex.
+    """
+    n = len(lower)
+    shared = np.all(lower == upper, axis=1)
+    upper_index = np.arange(n)
+    loop = [*lower]  # counter-clockwise: along lower, back along upper
+    for i in range(n - 1, -1, -1):
+        if not shared[i]:
+            upper_index[i] = len(loop)
+            loop.append(upper[i])
+    caps = []
+    for i in range(n - 1):
+        a0, a1, b0, b1 = i, i + 1, upper_index[i], upper_index[i + 1]
+        caps += [t for t in ((a0, a1, b1), (a0, b1, b0)) if len(set(t)) == 3]
+    m = len(loop)
+    caps = np.array(caps)
+    sides = [(j, (j + 1) % m, (j + 1) % m + m) for j in range(m)]
+    sides += [(j, (j + 1) % m + m, j + m) for j in range(m)]
+    faces = np.vstack([caps + m, caps[:, ::-1], sides])
+    uv = np.array(loop)
+    vertices = np.zeros((2 * m, 3))
+    depth = 3 - _AXIS[plane[0]] - _AXIS[plane[1]]
+    for k, axis in enumerate(plane):
+        vertices[:, _AXIS[axis]] = np.tile(uv[:, k], 2)
+    vertices[:, depth] = np.repeat([start, end], m)
+    return _closed(vertices, faces)
+
+
+def naca_half_thickness(x_over_c: np.ndarray, thickness_ratio: float) -> np.ndarray:
+    """Half thickness / chord of a symmetric NACA 4-digit section with a closed trailing edge."""
+    x = np.asarray(x_over_c, dtype=float)
+    return 5.0 * thickness_ratio * (0.2969 * np.sqrt(x) - 0.1260 * x - 0.3516 * x**2
+                                    + 0.2843 * x**3 - 0.1036 * x**4)
+
+
+def _foil(p: dict[str, float], start: float, end: float) -> trimesh.Trimesh:
+    """The lateral link's NACA0022 section (chord x, leading edge at +x), y in [start, end]."""
+    chord = p["lateral_chord"]
+    s = 0.5 * (1.0 - np.cos(np.linspace(np.pi, 0.0, FOIL_STATIONS + 1)))  # x/c, TE to LE
+    half = chord * naca_half_thickness(s, 0.22)
+    half[[0, -1]] = 0.0  # pointed trailing and leading edges
+    x = p["leading_edge"] - chord * s
+    return _prism(np.column_stack([x, -half]), np.column_stack([x, half]), "xz", start, end)
+
+
+def _tip_plate(p: dict[str, float]) -> trimesh.Trimesh:
+    """The carbon tip plate, from y = H3_petg to H3 (its tip), thickness along z.
+
+    Planform, with eta = 0 at the root and 1 at the tip: leading edge x = leading_edge (1 - eta^2)
+    (swept back onto the spine x = 0 at the tip, where the fin_tip frame is); chord
+    tip_chord sqrt(1 - eta) (a rounded, parabolic tip).
+    """
+    y0, y1 = p["H3_petg"], p["H3"]
+    s = np.linspace(0.0, 1.0, TIP_STATIONS + 1)
+    eta = 1.0 - (1.0 - s) ** 2  # stations crowd toward the rounded tip
+    y = y0 + (y1 - y0) * eta
+    x_le = p["leading_edge"] * (1.0 - eta**2)
+    x_te = x_le - p["tip_chord"] * (1.0 - s)  # = tip_chord sqrt(1 - eta) behind the leading edge
+    half = 0.5 * p["tip_thickness"]
+    return _prism(np.column_stack([y, x_te]), np.column_stack([y, x_le]), "yx", -half, half)
+
+
+def _sheet(p: dict[str, float], length: float) -> list[Part]:
+    """A PETG sheet in the x-y plane from y=0 to ``length``, with transverse ribs on both faces."""
+    x0, x1 = p["leading_edge"] - p["sheet_width"], p["leading_edge"]
+    t, rib = 0.5 * p["petg_thickness"], p["rib_size"]
+    count = max(1, int(length / p["rib_pitch"]))
+    ribs = []
+    for k in range(count):
+        yc = (k + 0.5) * length / count
+        ribs.append(_box((x0, yc - 0.5 * rib, t), (x1, yc + 0.5 * rib, t + rib)))
+        ribs.append(_box((x0, yc - 0.5 * rib, -t - rib), (x1, yc + 0.5 * rib, -t)))
+    return [Part("sheet", _box((x0, 0.0, -t), (x1, length, t)), p["petg_density"]),
+            Part("ribs", _concatenate(ribs), p["petg_density"])]
+
+
+def _check(p: dict[str, float]) -> None:
+    """Raise :class:`FinValueError` when the shape parameters cannot make closed, disjoint parts."""
+    for name in _SHAPE:
+        if not p[name] > 0.0:
+            raise FinValueError(f"fin parameter {name} = {p[name]} must be > 0")
+    rules = (
+        (p["shaft_diameter"] < p["hub_diameter"], "shaft_diameter < hub_diameter"),
+        (p["rod_diameter"] < p["sleeve_diameter"], "rod_diameter < sleeve_diameter"),
+        (p["ball_diameter"] < p["ball_housing_diameter"], "ball_diameter < ball_housing_diameter"),
+        (p["hub_diameter"] / 2 < p["L1"], "hub_diameter / 2 < L1"),
+        (p["sleeve_diameter"] / 2 < p["connector_rod_start"] * p["L2"],
+         "sleeve_diameter / 2 < connector_rod_start * L2"),
+        ((p["connector_sleeve_end"] - p["connector_rod_start"]) * p["L2"] > p["dz3_max"],
+         "(connector_sleeve_end - connector_rod_start) * L2 > dz3_max"),
+        (p["connector_sleeve_end"] * p["L2"] < p["L2"] - p["ball_diameter"] / 2,
+         "connector_sleeve_end * L2 < L2 - ball_diameter / 2"),
+        (p["hub_diameter"] / 2 < p["rear_rod_start"] * p["L5"],
+         "hub_diameter / 2 < rear_rod_start * L5"),
+        ((p["rear_sleeve_end"] - p["rear_rod_start"]) * p["L5"] > p["dz4_max"],
+         "(rear_sleeve_end - rear_rod_start) * L5 > dz4_max"),
+        (p["rear_sleeve_end"] * p["L5"] + p["sleeve_diameter"]
+         < p["L5"] - p["ball_housing_diameter"] / 2,
+         "rear_sleeve_end * L5 + sleeve_diameter < L5 - ball_housing_diameter / 2"),
+        (p["H3_petg"] < p["H3"], "H3_petg < H3"),
+        (all(p["rib_size"] < h / max(1, int(h / p["rib_pitch"]))
+             for h in (p["H1"], p["H2"], p["H3_petg"])), "ribs narrower than their spacing"),
+    )
+    for ok, rule in rules:
+        if not ok:
+            raise FinValueError(f"fin mesh parameters break the rule {rule}")
+
+
+def build_parts(params: dict[str, float]) -> dict[str, list[Part]]:
+    """Every link's parts (meshes [m] in the link frame, left fin at rest), keyed by link name."""
+    p = params
+    _check(p)
+    asa = p["asa_density"] * p["asa_fill"]
+    steel = p["steel_density"]
+    r_hub, r_shaft = p["hub_diameter"] / 2, p["shaft_diameter"] / 2
+    r_rod, r_sleeve = p["rod_diameter"] / 2, p["sleeve_diameter"] / 2
+    r_ball, r_housing = p["ball_diameter"] / 2, p["ball_housing_diameter"] / 2
+    L2, L5, d_sleeve = p["L2"], p["L5"], p["sleeve_diameter"]
+    half_hub = p["hub_length"] / 2
+
+    def servo(x: float) -> trimesh.Trimesh:
+        hx, hz = p["servo_height"] / 2, p["servo_width"] / 2
+        return _box((x - hx, -r_hub - p["servo_length"], -hz), (x + hx, -r_hub, hz))
+
+    hub = _tube("x", -half_hub, half_hub, r_hub, r_shaft)
+    rear_sleeve_end = p["rear_sleeve_end"] * L5
+    return {
+        "fin_base": [Part("servo_I", servo(0.0), p["servo_density"]),
+                     Part("servo_V", servo(-p["l0"]), p["servo_density"]),
+                     Part("shaft", _tube("x", -p["l0"], 0.0, r_shaft), steel)],
+        "lateral_link": [Part("hub", hub, asa),
+                         Part("foil", _foil(p, r_hub, p["L1"]), asa)],
+        "connector_sleeve": [Part("boss", _tube("y", -d_sleeve, 0.0, r_sleeve), asa),
+                             Part("sleeve", _tube("x", -p["connector_sleeve_end"] * L2, -r_sleeve,
+                                                  r_sleeve, r_rod), asa)],
+        "connector": [Part("rod", _tube("x", -(L2 - r_ball), -p["connector_rod_start"] * L2,
+                                        r_rod), steel),
+                      Part("ball", _sphere((-L2, 0.0, 0.0), r_ball), steel)],
+        "rear_crank": [Part("hub", hub, asa),
+                       Part("sleeve", _tube("y", r_hub, rear_sleeve_end, r_sleeve, r_rod), asa)],
+        "rear_slide": [Part("collar", _tube("y", rear_sleeve_end, rear_sleeve_end + d_sleeve,
+                                            r_sleeve, r_rod), steel)],
+        "rear_link": [Part("rod", _tube("y", p["rear_rod_start"] * L5, L5 - r_housing, r_rod),
+                           steel),
+                      Part("housing", _sphere((0.0, L5, 0.0), r_housing, r_ball), steel)],
+        "compliant_1": _sheet(p, p["H1"]),
+        "compliant_2": _sheet(p, p["H2"]),
+        "compliant_3": [*_sheet(p, p["H3_petg"]),
+                        Part("tip_plate", _tip_plate(p), p["carbon_density"])],
+    }
+
+
+def link_mesh(parts: list[Part]) -> trimesh.Trimesh:
+    """A link's parts as one mesh (separate closed bodies, no boolean union)."""
+    return _concatenate([part.mesh for part in parts])
+
+
+def mirror(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
+    """The mesh reflected through the x-z plane (y -> -y), re-wound so its normals point out."""
+    return trimesh.Trimesh(mesh.vertices * [1.0, -1.0, 1.0] + 0.0, mesh.faces[:, ::-1],
+                           process=False)
+
+
+def write_meshes(params: dict[str, float], out_dir: Path) -> list[Path]:
+    """Write ``out_dir/{left,right}/<link>.stl`` (binary STL, deterministic bytes); return them."""
+    written = []
+    for link, parts in build_parts(params).items():
+        mesh = link_mesh(parts)
+        for side, side_mesh in (("left", mesh), ("right", mirror(mesh))):
+            path = Path(out_dir) / side / f"{link}.stl"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(export_stl(side_mesh))
+            written.append(path)
+    return written
