@@ -20,7 +20,7 @@ from .description.urdf import read_ball_constraint
 from .errors import DescriptionError, FinValueError
 from .inverse import servo_angles
 from .limits import Limits, raise_if_violated
-from .paths import URDF_PATH
+from .paths import URDF_DIR, URDF_PATH
 from .state import FinState
 from .validation import finite_number
 
@@ -79,6 +79,19 @@ class Fin:
         if not path.is_file():
             raise FinValueError(f"URDF file {str(path)!r} does not exist")
         return cls(path.read_text(), prefix=prefix, urdf_path=path.resolve())
+
+    def geometry_model(self, kind: str = "visual") -> pin.GeometryModel:
+        """Pinocchio's visual or collision geometry, meshes resolved next to the URDF.
+
+        The URDF's mesh paths are relative (``../meshes/left/*.stl``): Pinocchio resolves them
+        against ``package_dirs``, here the URDF's own folder. No ROS package path is needed.
+        """
+        types = {"visual": pin.GeometryType.VISUAL, "collision": pin.GeometryType.COLLISION}
+        if kind not in types:
+            raise FinValueError(f"kind = {kind!r} must be 'visual' or 'collision'")
+        folder = self.urdf_path.parent if self.urdf_path is not None else URDF_DIR
+        return pin.buildGeomFromUrdfString(self.model, self.urdf_xml, types[kind],
+                                           package_dirs=[str(folder)])
 
     # -- configurations ----------------------------------------------------------------------------
     def configuration(self, theta_1: float = 0.0, theta_5: float = 0.0, psi: float = 0.0,
