@@ -1,0 +1,122 @@
+"""Motion inputs of the paper's §3: flap alpha(t) and pitch beta(t), sampled. Angles in rad, t in s.
+
+- :func:`cpg`: the sinusoidal CPG of eqs. 19-20.
+- :func:`natural`: the natural manta motion of eqs. 28-29, a fit valid on t + phi in [0, 6.6] s.
+- :func:`signal`: any user signal (arrays of t, alpha, beta).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .errors import FinValueError
+from .validation import finite_number
+
+#: The window of the recording that eqs. 28-29 fit [s]; outside it the sums grow to +-370 deg.
+NATURAL_WINDOW = (0.0, 6.6)
+# eqs. 28-29: (amplitude [deg], rate [1/s of 60 (t + phi) / pi], phase [rad])
+_NATURAL_ALPHA = ((206.7, 0.037, 2.40), (176.3, 0.033, -0.5), (10.07, 0.098, -0.29))
+_NATURAL_BETA = ((34.67, 0.048, 1.073), (9.08, 0.107, -1.783), (7.14, 0.148, -2.41))
+
+
+@dataclass(frozen=True)
+class Motion:
+    """A sampled flap and pitch: ``t`` [s], ``alpha`` [rad], ``beta`` [rad], 1-D, same length."""
+
+    t: np.ndarray
+    alpha: np.ndarray
+    beta: np.ndarray
+    name: str = "signal"
+
+    def scaled(self, alpha: float = 1.0, beta: float = 1.0) -> "Motion":
+        """Amplitudes scaled, as §3.2 does for the prototype (alpha_n = 0.72 alpha,
+        beta_n = 0.7 beta)."""
+        return replace(self, alpha=self.alpha * alpha, beta=self.beta * beta,
+                       name=f"{self.name} (alpha x {alpha:g}, beta x {beta:g})")
+
+
+def _samples(duration: float, rate: float) -> np.ndarray:
+    duration = finite_number("duration", duration, "s")
+    rate = finite_number("rate", rate, "Hz")
+    if duration <= 0:
+        raise FinValueError(f"duration = {duration} s must be > 0")
+    if rate <= 0:
+        raise FinValueError(f"rate = {rate} Hz must be > 0")
+    n = int(round(duration * rate)) + 1
+    return np.linspace(0.0, duration, n)
+
+
+def cpg(f: float = 0.15, alpha_max: float = math.radians(60), beta_max: float = math.radians(25),
+        duration: float = 6.6, rate: float = 100.0) -> Motion:
+    """The CPG input, eqs. 19-20: alpha = alpha_max sin(2 pi f t), beta = beta_max cos(2 pi f t).
+
+    ``f`` [Hz], amplitudes [rad], ``duration`` [s], ``rate`` [samples/s]. Defaults: §3.
+    """
+    f = finite_number("f", f, "Hz")
+    if f <= 0:
+        raise FinValueError(f"f = {f} Hz must be > 0")
+    alpha_max = finite_number("alpha_max", alpha_max, "rad")
+    beta_max = finite_number("beta_max", beta_max, "rad")
+    t = _samples(duration, rate)
+    w = 2 * math.pi * f * t
+    return Motion(t, alpha_max * np.sin(w), beta_max * np.cos(w),
+                  f"CPG f={f:g} Hz, alpha_max={math.degrees(alpha_max):g} deg, "
+                  f"beta_max={math.degrees(beta_max):g} deg")
+
+
+def _fourier_deg(terms, tau: np.ndarray) -> np.ndarray:
+    x = 60.0 * tau / math.pi
+    return sum(a * np.sin(w * x + p) for a, w, p in terms)
+
+
+def natural_deg(t: np.ndarray, phase: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Eqs. 28-29 as printed: (alpha, beta) in degrees at times ``t`` [s] with phase ``phase``
+    [s]. Raises :class:`FinValueError` where t + phase leaves the fitted window [0, 6.6] s."""
+    t = np.asarray(t, dtype=float)
+    tau = t + phase
+    lo, hi = NATURAL_WINDOW
+    outside = np.flatnonzero((tau < lo - 1e-12) | (tau > hi + 1e-12) | ~np.isfinite(tau))
+    if outside.size:
+        i = int(outside[0])
+        raise FinValueError(
+            f"the natural manta fit (eqs. 28-29) holds for t + phi in [{lo:g}, {hi:g}] s; "
+            f"sample {i} has t + phi = {tau.flat[i]:g} s (phi = {phase:g} s). Outside that window "
+            f"the sums grow to about +-370 deg: shorten the duration or change the phase")
+    return _fourier_deg(_NATURAL_ALPHA, tau), _fourier_deg(_NATURAL_BETA, tau)
+
+
+def natural(phase: float = 0.0, duration: float = 6.6, rate: float = 100.0) -> Motion:
+    """The natural manta motion, eqs. 28-29, unscaled, sampled on [0, duration] s."""
+    phase = finite_number("phase", phase, "s")
+    t = _samples(duration, rate)
+    a, b = natural_deg(t, phase)
+    return Motion(t, np.radians(a), np.radians(b), f"natural manta (phi={phase:g} s)")
+
+
+def signal(t, alpha, beta, name: str = "signal") -> Motion:
+    """A user signal: ``t`` [s] strictly increasing, ``alpha`` and ``beta`` [rad]."""
+    arrays = []
+    for label, x in (("t", t), ("alpha", alpha), ("beta", beta)):
+        try:
+            a = np.asarray(x, dtype=float)
+        except (TypeError, ValueError):
+            raise FinValueError(f"{label} must be an array of numbers, got {type(x).__name__}") \
+                from None
+        if a.ndim != 1 or a.size < 2:
+            raise FinValueError(f"{label} must be 1-D with at least 2 samples, got shape {a.shape}")
+        bad = np.flatnonzero(~np.isfinite(a))
+        if bad.size:
+            raise FinValueError(f"{label}[{bad[0]}] = {a[bad[0]]} is not finite")
+        arrays.append(a)
+    t, alpha, beta = arrays
+    if not (t.size == alpha.size == beta.size):
+        raise FinValueError(f"t, alpha and beta must have one length, got {t.size}, {alpha.size}, "
+                            f"{beta.size}")
+    step = np.diff(t)
+    if np.any(step <= 0):
+        i = int(np.flatnonzero(step <= 0)[0])
+        raise FinValueError(f"t must increase strictly: t[{i}] = {t[i]} s, t[{i + 1}] = {t[i + 1]} s")
+    return Motion(t, alpha, beta, name)

@@ -1,0 +1,169 @@
+"""A motion through the inverse kinematics and the loop closure, sample by sample.
+
+Each sample is solved by :meth:`Fin.inverse`, warm-started from the previous one. The result holds
+the arrays (SI: s, rad, m) with every limit's margin per sample, the servo rates (differentiated)
+and the passive joints' rates from the constraint Jacobian:
+
+.. math::  \\dot\\theta_{pas} = -\\Phi_{\\theta pas}^{-1} \\, \\Phi_{\\theta act} \\, \\dot\\theta_{act}
+           \\qquad \\text{(time derivative of eq. 10, split as eqs. 13-15)}
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import LimitError
+from .fin import Fin
+from .inputs import Motion
+from .limits import LIMIT_NAMES
+from .state import FinState
+
+#: Per-sample arrays of a Trajectory, with their SI unit.
+FIELDS = {"t": "s", "alpha": "rad", "beta": "rad", "theta_1": "rad", "theta_5": "rad",
+          "psi": "rad", "theta_2": "rad", "dz_3": "m", "dz_4": "m", "spin": "rad",
+          "ball_tilt": "rad", "residual": "m"}
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A solved motion: arrays of length N (SI units), ``tip`` of shape (N, 3), ``q`` (N, nq).
+
+    ``margins[name]`` is each limit's margin per sample (rad or m; negative where broken).
+    """
+
+    t: np.ndarray
+    alpha: np.ndarray
+    beta: np.ndarray
+    k: float
+    theta_1: np.ndarray
+    theta_5: np.ndarray
+    psi: np.ndarray
+    theta_2: np.ndarray
+    dz_3: np.ndarray
+    dz_4: np.ndarray
+    spin: np.ndarray
+    ball_tilt: np.ndarray
+    residual: np.ndarray
+    iterations: np.ndarray
+    tip: np.ndarray
+    q: np.ndarray = field(repr=False)
+    margins: dict[str, np.ndarray] = field(repr=False)
+    passive_rates: np.ndarray = field(repr=False)  # (N, 3): theta_2 [rad/s], dz_3, dz_4 [m/s]
+    name: str = "trajectory"
+
+    def __len__(self) -> int:
+        return self.t.size
+
+    @property
+    def feasible(self) -> np.ndarray:
+        """Per sample: every limit holds (within the limits' round-off tolerance)."""
+        from .limits import TOLERANCE
+        return np.all([m >= -TOLERANCE for m in self.margins.values()], axis=0)
+
+    def first_violation(self) -> tuple[int, str] | None:
+        """(sample index, limit name) of the first broken limit, or None."""
+        from .limits import TOLERANCE
+        for i in range(len(self)):
+            for name, m in self.margins.items():
+                if m[i] < -TOLERANCE:
+                    return i, name
+        return None
+
+    @property
+    def servo_rates(self) -> np.ndarray:
+        """(N, 2): d theta_1/dt, d theta_5/dt [rad/s], by second-order finite differences."""
+        return np.stack([np.gradient(self.theta_1, self.t), np.gradient(self.theta_5, self.t)], 1)
+
+    @property
+    def psi_rate(self) -> np.ndarray:
+        """d Psi/dt [rad/s], by finite differences."""
+        return np.gradient(self.psi, self.t)
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every per-sample column, in report units (deg, mm), named with the unit."""
+        deg, mm = 180.0 / math.pi, 1e3
+        cols = {"t_s": self.t}
+        for n in ("alpha", "beta", "theta_1", "theta_5", "psi", "theta_2"):
+            cols[f"{n}_deg"] = getattr(self, n) * deg
+        cols["dz_3_mm"] = self.dz_3 * mm
+        cols["dz_4_mm"] = self.dz_4 * mm
+        cols["dz_4_spin_deg"] = self.spin * deg
+        cols["ball_tilt_deg"] = self.ball_tilt * deg
+        for i, axis in enumerate("xyz"):
+            cols[f"tip_{axis}_mm"] = self.tip[:, i] * mm
+        rates = self.servo_rates
+        cols["theta_1_rate_deg_s"] = rates[:, 0] * deg
+        cols["theta_5_rate_deg_s"] = rates[:, 1] * deg
+        cols["theta_2_rate_deg_s"] = self.passive_rates[:, 0] * deg
+        cols["dz_3_rate_mm_s"] = self.passive_rates[:, 1] * mm
+        cols["dz_4_rate_mm_s"] = self.passive_rates[:, 2] * mm
+        for n, m in self.margins.items():
+            unit = "mm" if n.startswith("dz") else "deg"
+            cols[f"margin_{n}_{unit}"] = m * (mm if unit == "mm" else deg)
+        cols["residual_m"] = self.residual
+        cols["feasible"] = self.feasible.astype(int)
+        return cols
+
+    def to_csv(self, path: str | Path) -> Path:
+        """Write :meth:`columns` as CSV (one row per sample); returns the path."""
+        path = Path(path)
+        cols = self.columns()
+        with path.open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(cols)
+            for row in zip(*cols.values()):
+                w.writerow([f"{v:.9g}" for v in row])
+        return path
+
+
+def passive_rates(fin: Fin, state: FinState, theta_1_rate: float, theta_5_rate: float
+                  ) -> np.ndarray:
+    """(d theta_2/dt [rad/s], d dz_3/dt, d dz_4/dt [m/s]) from the constraint Jacobian at a closed
+    ``state`` for the given servo rates [rad/s]."""
+    lc = fin.closure
+    J = lc.jacobian(lc.loop_q(state.theta_1, state.theta_5, state.theta_2, state.dz_3, state.dz_4))
+    J_pas = J[:, list(lc.passive_velocity_indices)]
+    J_act = J[:, list(lc.servo_velocity_indices)]
+    return -np.linalg.solve(J_pas, J_act @ np.array([theta_1_rate, theta_5_rate]))
+
+
+def solve_trajectory(fin: Fin, motion: Motion, k: float = 1.0, *, check_limits: bool = True
+                     ) -> Trajectory:
+    """Solve ``motion`` (alpha, beta in rad) with flap share ``k`` (eq. 27), warm-started.
+
+    With ``check_limits`` a broken limit raises :class:`LimitError` naming the first sample
+    (index and time) and the limit; without, the samples are kept and flagged in ``margins``.
+    """
+    n = motion.t.size
+    states: list[FinState] = []
+    warm = None
+    for i in range(n):
+        try:
+            s = fin.inverse(float(motion.alpha[i]), float(motion.beta[i]), k, warm=warm,
+                            check_limits=check_limits)
+        except LimitError as e:
+            raise LimitError(f"{motion.name}: sample {i} (t = {motion.t[i]:.4g} s): {e}",
+                             limit=e.limit, value=e.value, lower=e.lower, upper=e.upper,
+                             state=e.state, sample=i) from None
+        states.append(s)
+        warm = s
+
+    def arr(name: str) -> np.ndarray:
+        return np.array([getattr(s, name) for s in states])
+
+    t1, t5 = arr("theta_1"), arr("theta_5")
+    d1, d5 = np.gradient(t1, motion.t), np.gradient(t5, motion.t)
+    rates = np.array([passive_rates(fin, s, a, b) for s, a, b in zip(states, d1, d5)])
+    return Trajectory(
+        t=motion.t.copy(), alpha=motion.alpha.copy(), beta=motion.beta.copy(), k=float(k),
+        theta_1=t1, theta_5=t5, psi=arr("psi"), theta_2=arr("theta_2"), dz_3=arr("dz_3"),
+        dz_4=arr("dz_4"), spin=arr("spin"), ball_tilt=arr("ball_tilt"),
+        residual=arr("residual"), iterations=arr("iterations"),
+        tip=np.array([s.tip for s in states]), q=np.array([s.q for s in states]),
+        margins={name: np.array([s.limits[name].margin for s in states]) for name in LIMIT_NAMES},
+        passive_rates=rates, name=motion.name)
