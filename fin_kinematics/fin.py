@@ -52,7 +52,7 @@ class Fin:
         self.prefix = prefix
         self.model = pin.buildModelFromXML(urdf_xml, mimic=True)
         self.data = self.model.createData()
-        self.ball = read_ball_constraint(urdf_xml)
+        self.ball = read_ball_constraint(urdf_xml, prefix)
         self.closure = LoopClosure(pin.buildModelFromXML(urdf_xml), self.ball, prefix)
         self.limits = Limits.from_model(self.model, self.ball.max_tilt, prefix)
         m = self.model

@@ -109,3 +109,29 @@ def test_unknown_xacro_arg_is_refused():
         fk.load(L9=0.1)
     with pytest.raises(fk.FinValueError, match="side must be 'left' or 'right'"):
         fk.load(side="up")
+
+
+def test_two_fin_robot_from_the_macro(tmp_path):
+    """The macro builds a left and a right fin in one robot; each loads as its own Fin."""
+    from fin_kinematics.paths import MACRO_PATH
+    import xacro
+    src = tmp_path / "manta.urdf.xacro"
+    src.write_text(f"""<robot name="manta" xmlns:xacro="http://www.ros.org/wiki/xacro"
+       xmlns:drake="http://drake.mit.edu" xmlns:fin="https://github.com/fin-kinematics">
+  <xacro:include filename="{MACRO_PATH}"/>
+  <link name="body"/>
+  <xacro:fin prefix="left_" side="left" parent="body"/>
+  <xacro:fin prefix="right_" side="right" parent="body"/>
+</robot>""")
+    text = xacro.process_file(str(src)).toprettyxml(indent="  ")
+    out = tmp_path / "manta.urdf"
+    out.write_text(text)
+    if shutil.which("check_urdf"):
+        res = subprocess.run(["check_urdf", str(out)], capture_output=True, text=True)
+        assert res.returncode == 0, res.stdout + res.stderr
+    left, right = fk.Fin(text, prefix="left_"), fk.Fin(text, prefix="right_")
+    a, b = left.solve(0.2, 0.5, 0.3), right.solve(0.2, 0.5, 0.3)
+    assert b.tip == pytest.approx(a.tip * [1, -1, 1], abs=1e-12)
+    assert left.ball.body_a == "left_rear_link" and right.ball.body_a == "right_rear_link"
+    with pytest.raises(fk.DescriptionError):
+        fk.Fin(text)  # no unprefixed fin in this file

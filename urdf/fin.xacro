@@ -52,7 +52,7 @@
         </inertial>
         <visual>
           <geometry><mesh filename="${mesh_dir}/${side}/${name}.stl"/></geometry>
-          <material name="fin_${material}"/>
+          <material name="${prefix}fin_${material}"/>
         </visual>
         <collision>
           <geometry><mesh filename="${mesh_dir}/${side}/${name}.stl"/></geometry>
@@ -69,12 +69,12 @@
       <link name="${prefix}${name}"/>
     </xacro:macro>
 
-    <material name="fin_asa_orange"><color rgba="0.93 0.45 0.12 1"/></material>
-    <material name="fin_asa_blue"><color rgba="0.16 0.40 0.75 1"/></material>
-    <material name="fin_metal"><color rgba="0.70 0.72 0.75 1"/></material>
-    <material name="fin_servo"><color rgba="0.12 0.12 0.14 1"/></material>
-    <material name="fin_petg"><color rgba="0.55 0.85 0.80 0.85"/></material>
-    <material name="fin_carbon"><color rgba="0.18 0.18 0.20 1"/></material>
+    <material name="${prefix}fin_asa_orange"><color rgba="0.93 0.45 0.12 1"/></material>
+    <material name="${prefix}fin_asa_blue"><color rgba="0.16 0.40 0.75 1"/></material>
+    <material name="${prefix}fin_metal"><color rgba="0.70 0.72 0.75 1"/></material>
+    <material name="${prefix}fin_servo"><color rgba="0.12 0.12 0.14 1"/></material>
+    <material name="${prefix}fin_petg"><color rgba="0.55 0.85 0.80 0.85"/></material>
+    <material name="${prefix}fin_carbon"><color rgba="0.18 0.18 0.20 1"/></material>
 
     <!-- servo blocks of joints I and V, fixed to the robot's body -->
     <joint name="${prefix}fin_mount" type="fixed">

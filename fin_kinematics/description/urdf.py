@@ -50,27 +50,41 @@ def _vector(elem: ET.Element | None, what: str) -> np.ndarray:
     return np.array(values)
 
 
-def read_ball_constraint(urdf_xml: str) -> BallConstraint:
-    """Parse the (single) fin loop closure from URDF text."""
-    root = ET.fromstring(urdf_xml)
-    constraints = root.findall(f"{{{DRAKE_NS}}}ball_constraint")
-    joints = root.findall(f"{{{FIN_NS}}}ball_joint")
-    if len(constraints) != 1 or len(joints) != 1:
-        raise DescriptionError(
-            f"a fin URDF needs exactly one <drake:ball_constraint> and one <fin:ball_joint>, "
-            f"found {len(constraints)} and {len(joints)}")
-    c, j = constraints[0], joints[0]
+def read_ball_constraint(urdf_xml: str, prefix: str = "") -> BallConstraint:
+    """Parse the fin loop closure from URDF text.
 
-    def body(tag: str) -> str:
+    A file may hold several fins (a robot built from the macro): the ``<fin:ball_joint>`` whose
+    ``frame_m`` is ``prefix + "ball_m"`` is taken, with the ``<drake:ball_constraint>`` whose
+    body A carries that frame.
+    """
+    root = ET.fromstring(urdf_xml)
+    joints = [j for j in root.findall(f"{{{FIN_NS}}}ball_joint")
+              if j.attrib.get("frame_m") == prefix + "ball_m"]
+    if len(joints) != 1:
+        raise DescriptionError(f"a fin URDF needs one <fin:ball_joint frame_m="
+                               f"\"{prefix}ball_m\">, found {len(joints)}")
+    j = joints[0]
+    parent_of = {e.find("child").attrib["link"]: e.find("parent").attrib["link"]
+                 for e in root.findall("joint")}
+    body_m = parent_of.get(j.attrib["frame_m"])
+
+    def body(c: ET.Element, tag: str) -> str:
         e = c.find(f"{{{DRAKE_NS}}}{tag}")
         if e is None or "name" not in e.attrib:
             raise DescriptionError(f"<drake:ball_constraint> lacks <drake:{tag} name=...>")
         return e.attrib["name"]
 
+    constraints = [c for c in root.findall(f"{{{DRAKE_NS}}}ball_constraint")
+                   if body(c, "ball_constraint_body_A") == body_m]
+    if len(constraints) != 1:
+        raise DescriptionError(f"a fin URDF needs one <drake:ball_constraint> on body "
+                               f"{body_m!r} (the parent of {j.attrib['frame_m']!r}), "
+                               f"found {len(constraints)}")
+    c = constraints[0]
     return BallConstraint(
-        body_a=body("ball_constraint_body_A"),
+        body_a=body_m,
         p_ap=_vector(c.find(f"{{{DRAKE_NS}}}ball_constraint_p_AP"), "ball_constraint_p_AP"),
-        body_b=body("ball_constraint_body_B"),
+        body_b=body(c, "ball_constraint_body_B"),
         p_bq=_vector(c.find(f"{{{DRAKE_NS}}}ball_constraint_p_BQ"), "ball_constraint_p_BQ"),
         frame_m=j.attrib["frame_m"],
         frame_n=j.attrib["frame_n"],
