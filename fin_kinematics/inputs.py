@@ -2,13 +2,19 @@
 
 - :func:`cpg`: the sinusoidal CPG of eqs. 19-20.
 - :func:`natural`: the natural manta motion of eqs. 28-29, a fit valid on t + phi in [0, 6.6] s.
-- :func:`signal`: any user signal (arrays of t, alpha, beta).
+- :func:`signal`: any user signal (arrays of t, alpha, beta); :func:`read_signal` reads one from CSV.
+
+The split of the flap between the spatial mechanism and the compliant joint (eq. 27) is the ``k``
+of :func:`fin_kinematics.inverse.servo_angles`; the amplitude scalings of §3.2 are
+:meth:`Motion.scaled`.
 """
 
 from __future__ import annotations
 
+import csv
 import math
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 
@@ -24,16 +30,29 @@ _NATURAL_BETA = ((34.67, 0.048, 1.073), (9.08, 0.107, -1.783), (7.14, 0.148, -2.
 
 @dataclass(frozen=True)
 class Motion:
-    """A sampled flap and pitch: ``t`` [s], ``alpha`` [rad], ``beta`` [rad], 1-D, same length."""
+    """A sampled flap and pitch: ``t`` [s], ``alpha`` [rad], ``beta`` [rad], 1-D, same length.
+
+    ``period`` [s]: the flapping period when the input has one (the CPG: 1 / f); ``None`` when it
+    does not (the natural fit, a user signal), and then per-cycle measures count the whole run as
+    one cycle.
+    """
 
     t: np.ndarray
     alpha: np.ndarray
     beta: np.ndarray
     name: str = "signal"
+    period: float | None = None
+
+    @property
+    def duration(self) -> float:
+        """t[-1] - t[0] [s]."""
+        return float(self.t[-1] - self.t[0])
 
     def scaled(self, alpha: float = 1.0, beta: float = 1.0) -> "Motion":
         """Amplitudes scaled, as §3.2 does for the prototype (alpha_n = 0.72 alpha,
         beta_n = 0.7 beta)."""
+        alpha = finite_number("alpha scale", alpha, "")
+        beta = finite_number("beta scale", beta, "")
         return replace(self, alpha=self.alpha * alpha, beta=self.beta * beta,
                        name=f"{self.name} (alpha x {alpha:g}, beta x {beta:g})")
 
@@ -64,7 +83,7 @@ def cpg(f: float = 0.15, alpha_max: float = math.radians(60), beta_max: float = 
     w = 2 * math.pi * f * t
     return Motion(t, alpha_max * np.sin(w), beta_max * np.cos(w),
                   f"CPG f={f:g} Hz, alpha_max={math.degrees(alpha_max):g} deg, "
-                  f"beta_max={math.degrees(beta_max):g} deg")
+                  f"beta_max={math.degrees(beta_max):g} deg", period=1.0 / f)
 
 
 def _fourier_deg(terms, tau: np.ndarray) -> np.ndarray:
@@ -96,8 +115,9 @@ def natural(phase: float = 0.0, duration: float = 6.6, rate: float = 100.0) -> M
     return Motion(t, np.radians(a), np.radians(b), f"natural manta (phi={phase:g} s)")
 
 
-def signal(t, alpha, beta, name: str = "signal") -> Motion:
-    """A user signal: ``t`` [s] strictly increasing, ``alpha`` and ``beta`` [rad]."""
+def signal(t, alpha, beta, name: str = "signal", period: float | None = None) -> Motion:
+    """A user signal: ``t`` [s] strictly increasing, ``alpha`` and ``beta`` [rad]; ``period`` [s]
+    if the signal repeats (per-cycle measures use it), else ``None``."""
     arrays = []
     for label, x in (("t", t), ("alpha", alpha), ("beta", beta)):
         try:
@@ -119,4 +139,46 @@ def signal(t, alpha, beta, name: str = "signal") -> Motion:
     if np.any(step <= 0):
         i = int(np.flatnonzero(step <= 0)[0])
         raise FinValueError(f"t must increase strictly: t[{i}] = {t[i]} s, t[{i + 1}] = {t[i + 1]} s")
-    return Motion(t, alpha, beta, name)
+    if period is not None:
+        period = finite_number("period", period, "s")
+        if period <= 0:
+            raise FinValueError(f"period = {period} s must be > 0 (or None: no period)")
+    return Motion(t, alpha, beta, name, period)
+
+
+#: Columns :func:`read_signal` accepts: time [s], flap and pitch in degrees or radians.
+SIGNAL_COLUMNS = ("t_s", "alpha_deg", "beta_deg")
+
+
+def read_signal(path: str | Path, period: float | None = None) -> Motion:
+    """A user signal from a CSV file with a header row: ``t_s`` and either ``alpha_deg``,
+    ``beta_deg`` (degrees) or ``alpha_rad``, ``beta_rad``; other columns are ignored."""
+    path = Path(path)
+    if not path.is_file():
+        raise FinValueError(f"signal file {str(path)!r} does not exist")
+    with path.open(newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise FinValueError(f"signal file {str(path)!r} is empty: expected a header row "
+                            f"{','.join(SIGNAL_COLUMNS)} and one row per sample")
+    header = [h.strip() for h in rows[0]]
+    unit = "deg" if {"alpha_deg", "beta_deg"} <= set(header) else \
+        "rad" if {"alpha_rad", "beta_rad"} <= set(header) else None
+    if "t_s" not in header or unit is None:
+        raise FinValueError(f"signal file {str(path)!r} has columns {header}: it needs t_s and "
+                            f"alpha_deg, beta_deg (or alpha_rad, beta_rad)")
+    cols = {n: header.index(n) for n in ("t_s", f"alpha_{unit}", f"beta_{unit}")}
+    data = {n: [] for n in cols}
+    for line, row in enumerate(rows[1:], start=2):
+        if not any(c.strip() for c in row):
+            continue
+        for n, j in cols.items():
+            try:
+                data[n].append(float(row[j]))
+            except (IndexError, ValueError):
+                cell = row[j] if j < len(row) else "(missing)"
+                raise FinValueError(f"{path.name} line {line}: {n} = {cell!r} is not a "
+                                    f"number") from None
+    f = math.pi / 180.0 if unit == "deg" else 1.0
+    return signal(data["t_s"], np.array(data[f"alpha_{unit}"]) * f,
+                  np.array(data[f"beta_{unit}"]) * f, name=path.stem, period=period)

@@ -20,7 +20,7 @@ import numpy as np
 from .errors import LimitError
 from .fin import Fin
 from .inputs import Motion
-from .limits import LIMIT_NAMES
+from .limits import LIMIT_NAMES, Limits
 from .state import FinState
 
 #: Per-sample arrays of a Trajectory, with their SI unit.
@@ -33,7 +33,9 @@ FIELDS = {"t": "s", "alpha": "rad", "beta": "rad", "theta_1": "rad", "theta_5": 
 class Trajectory:
     """A solved motion: arrays of length N (SI units), ``tip`` of shape (N, 3), ``q`` (N, nq).
 
-    ``margins[name]`` is each limit's margin per sample (rad or m; negative where broken).
+    ``margins[name]`` is each limit's margin per sample (rad or m; negative where broken);
+    ``limits`` the fin's limits they were measured against; ``period`` [s] the input's flapping
+    period, ``None`` when it has none (see :class:`~fin_kinematics.inputs.Motion`).
     """
 
     t: np.ndarray
@@ -55,6 +57,8 @@ class Trajectory:
     margins: dict[str, np.ndarray] = field(repr=False)
     passive_rates: np.ndarray = field(repr=False)  # (N, 3): theta_2 [rad/s], dz_3, dz_4 [m/s]
     name: str = "trajectory"
+    limits: Limits | None = field(default=None, repr=False)
+    period: float | None = None
 
     def __len__(self) -> int:
         return self.t.size
@@ -166,4 +170,4 @@ def solve_trajectory(fin: Fin, motion: Motion, k: float = 1.0, *, check_limits: 
         residual=arr("residual"), iterations=arr("iterations"),
         tip=np.array([s.tip for s in states]), q=np.array([s.q for s in states]),
         margins={name: np.array([s.limits[name].margin for s in states]) for name in LIMIT_NAMES},
-        passive_rates=rates, name=motion.name)
+        passive_rates=rates, name=motion.name, limits=fin.limits, period=motion.period)
