@@ -35,6 +35,8 @@ def render(args: Mapping[str, object] | None = None, path: Path = XACRO_PATH,
         doc = _xacro.process_file(str(path), mappings=dict(args))
     except Exception as exc:  # xacro raises bare XacroException / NameError / ValueError
         raise FinValueError(f"xacro could not render {path.name} with {args}: {exc}") from exc
-    xml = doc.toprettyxml(indent="  ")
+    # drop xacro's own banner: it names the absolute source path, which differs per checkout
+    xml = "\n".join(line for line in doc.toprettyxml(indent="  ").splitlines()
+                    if not line.startswith(("<!-- ====", "<!-- |"))) + "\n"
     head, _, body = xml.partition("\n")
     return head + "\n" + BANNER.format(how=how) + body
