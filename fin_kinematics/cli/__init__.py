@@ -12,7 +12,7 @@ import sys
 from ..errors import FinError
 
 #: Subcommand modules; each defines ``register(subparsers)``, which sets ``func(args) -> int``.
-COMMANDS = ("solve", "urdf")
+COMMANDS = ("solve", "urdf", "view", "animate", "snapshot")
 
 
 class _Parser(argparse.ArgumentParser):

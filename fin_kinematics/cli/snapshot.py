@@ -1,0 +1,52 @@
+"""``fin-kinematics snapshot --out FILE.png``: a picture of the fin, by headless Chromium."""
+
+from __future__ import annotations
+
+import argparse
+import re
+from pathlib import Path
+
+from ..errors import FinValueError
+from ..viz import Viewer
+from . import scene_args
+
+DEFAULT_TIME = 1.0  # s
+
+
+def _size(text: str) -> tuple[int, int]:
+    m = re.fullmatch(r"(\d+)x(\d+)", text)
+    if not m:
+        raise argparse.ArgumentTypeError(f"{text!r} is not WIDTHxHEIGHT in pixels, e.g. 1200x800")
+    return int(m.group(1)), int(m.group(2))
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "snapshot", help="write a PNG picture of the fin (headless Chromium)",
+        description="Draw the fin at one moment of a scenario (with the tip's whole trace), or "
+                    "one state, and write a PNG rendered by headless Chromium (Debian's "
+                    "chromium; no network). The README's picture is made this way.")
+    scene_args.add_scene_args(p)
+    p.add_argument("--out", required=True, type=Path, metavar="FILE.png", help="the PNG to write")
+    p.add_argument("--time", type=float, default=DEFAULT_TIME, metavar="S",
+                   help=f"the moment of the scenario [s] (default {DEFAULT_TIME:g})")
+    p.add_argument("--size", type=_size, default=(1200, 800), metavar="WxH",
+                   help="picture size in pixels (default 1200x800)")
+    p.add_argument("--html", type=Path, metavar="FILE.html", help="also keep the still page")
+    p.set_defaults(func=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    if args.out.suffix.lower() != ".png":
+        raise FinValueError(f"--out {str(args.out)!r} must end in .png")
+    fin = scene_args.fin_of(args)
+    shown = scene_args.items(args, fin)
+    w, h = args.size
+    viewer = Viewer()
+    scene_args.build(viewer, fin, shown, animate=False, at=args.time, aspect=w / h)
+    if args.html is not None:
+        viewer.save_html(args.html, controls=False)
+    path = viewer.save_png(args.out, size=(w, h))
+    when = f" at t = {args.time:g} s" if args.alpha is None else ""
+    print(f"wrote {path} ({w}x{h}){when}: {scene_args.describe(shown)}")
+    return 0

@@ -1,0 +1,18 @@
+"""See the fin move: meshcat scenes of the fin, live on 127.0.0.1 or as one self-contained HTML file.
+
+- :class:`Viewer`: show a state, play or animate a trajectory, draw polylines and point clouds,
+  save a page or a picture (:mod:`.viewer`).
+- :func:`compare`: the 2-DoF and the 3-DoF fin side by side (:mod:`.compare`).
+- :class:`Camera`, :func:`frame`: where the camera looks from (:mod:`.camera`).
+- :mod:`.server` (meshcat on loopback), :mod:`.page` (the static page), :mod:`.recorder` (the
+  offline scene), :mod:`.browser` (pictures by headless Chromium), :mod:`.animation`,
+  :mod:`.shapes`, :mod:`.fin_drawing`.
+"""
+
+from .browser import BrowserError, find_chromium, screenshot
+from .camera import Camera, frame
+from .server import ServerError
+from .viewer import Viewer
+
+__all__ = ["BrowserError", "Camera", "ServerError", "Viewer", "find_chromium", "frame",
+           "screenshot"]

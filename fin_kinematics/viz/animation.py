@@ -1,0 +1,46 @@
+"""A solved trajectory as a meshcat animation: one keyframe per chosen sample, each a closed loop.
+
+The keyframes are the trajectory's own samples (each solved by Newton on the loop closure), picked
+at most ``rate`` per second; nothing is re-interpolated in Python. Between keyframes the browser
+interpolates each mesh's placement (position linearly, orientation by slerp). Key times are in
+seconds from the trajectory's start (the clip's ``fps`` is 1).
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import numpy as np
+from meshcat.animation import Animation
+
+from ..trajectory import Trajectory
+from .checks import check_positive
+from .fin_drawing import FinDrawing
+
+
+def keyframe_indices(t: np.ndarray, rate: float) -> np.ndarray:
+    """Indices of the samples of times ``t`` [s] nearest to a grid of ``rate`` per second,
+    always including the first and the last sample."""
+    rate = check_positive("rate", rate, "1/s")
+    t = np.asarray(t, dtype=float)
+    if t.size == 1:
+        return np.array([0])
+    n = max(int(np.floor((t[-1] - t[0]) * rate)) + 1, 2)
+    grid = np.linspace(t[0], t[-1], n)
+    idx = np.clip(np.searchsorted(t, grid), 1, t.size - 1)
+    nearer = np.where(np.abs(t[idx - 1] - grid) <= np.abs(t[idx] - grid), idx - 1, idx)
+    return np.unique(np.concatenate([[0], nearer, [t.size - 1]]))
+
+
+def build_animation(vis, tracks: Mapping[str, tuple[FinDrawing, Trajectory]], rate: float = 30.0
+                    ) -> Animation:
+    """One meshcat :class:`Animation` playing every ``(drawing, trajectory)`` of ``tracks`` at
+    once (a fin per entry), keyed at most ``rate`` times per second of each trajectory."""
+    anim = Animation(default_framerate=1)
+    for drawing, traj in tracks.values():
+        for i in keyframe_indices(traj.t, rate):
+            key_time = float(traj.t[i] - traj.t[0])
+            with anim.at_frame(vis, key_time) as frame:
+                for path, T in drawing.placements(traj.q[i]).items():
+                    frame[path].set_transform(T)
+    return anim

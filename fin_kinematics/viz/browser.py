@@ -1,0 +1,87 @@
+"""Pictures of a page from headless Chromium (Debian's ``chromium``), with no network.
+
+Chromium renders WebGL in software (SwiftShader), so this works on a machine without a GPU or a
+display. ``virtual_time`` [ms] lets the page's clock (and so meshcat's animation) run that long
+before the picture is taken.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+from ..errors import FinError, FinValueError
+
+#: Flags for a headless, offline, GPU-less Chromium.
+FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader",
+         "--enable-unsafe-swiftshader", "--disable-background-networking",
+         "--disable-component-update", "--no-first-run", "--disable-sync", "--disable-quic",
+         "--hide-scrollbars", "--mute-audio")
+CANDIDATES = ("chromium", "chromium-browser", "google-chrome")
+
+
+class BrowserError(FinError):
+    """Chromium is missing or did not produce the picture."""
+
+
+def find_chromium() -> str | None:
+    """The Chromium executable: ``$FIN_CHROMIUM``, else the first of :data:`CANDIDATES` on the
+    PATH, else None."""
+    env = os.environ.get("FIN_CHROMIUM")
+    if env:
+        return env if Path(env).is_file() else None
+    for name in CANDIDATES:
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def check_size(size: object) -> tuple[int, int]:
+    """(width, height) in pixels, each in [16, 4096]."""
+    try:
+        w, h = size  # type: ignore[misc]
+    except (TypeError, ValueError):
+        raise FinValueError(f"size = {size!r} must be (width, height) in pixels") from None
+    for name, v in (("width", w), ("height", h)):
+        if isinstance(v, bool) or not isinstance(v, int) or not 16 <= v <= 4096:
+            raise FinValueError(f"{name} = {v!r} must be an integer in [16, 4096] pixels")
+    return w, h
+
+
+def screenshot(page: str | Path, out: str | Path, *, size: tuple[int, int] = (1200, 800),
+               virtual_time: int = 1500, timeout: float = 90.0, extra_flags=()) -> Path:
+    """Render the HTML file ``page`` in headless Chromium and write a PNG of ``size`` to ``out``.
+
+    Raises :class:`BrowserError` when Chromium is missing, fails, or writes no picture.
+    """
+    page, out = Path(page).resolve(), Path(out).resolve()
+    if not page.is_file():
+        raise FinValueError(f"page {str(page)!r} does not exist")
+    w, h = check_size(size)
+    if isinstance(virtual_time, bool) or not isinstance(virtual_time, int) or virtual_time < 0:
+        raise FinValueError(f"virtual_time = {virtual_time!r} must be an integer >= 0 [ms]")
+    exe = find_chromium()
+    if exe is None:
+        raise BrowserError("Chromium was not found: install Debian's chromium "
+                           "(apt-get install chromium) or set FIN_CHROMIUM to its path")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if out.exists():
+        out.unlink()
+    with tempfile.TemporaryDirectory(prefix="fin-chromium-") as profile:
+        cmd = [exe, *FLAGS, f"--user-data-dir={profile}", f"--window-size={w},{h}",
+               f"--virtual-time-budget={virtual_time}", f"--screenshot={out}", *extra_flags,
+               page.as_uri()]
+        try:
+            run = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True,
+                                 timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise BrowserError(f"Chromium took longer than {timeout:g} s on {page}") from None
+    if run.returncode != 0 or not out.is_file() or out.stat().st_size == 0:
+        tail = run.stderr.decode("utf-8", "replace").strip().splitlines()[-3:]
+        raise BrowserError(f"Chromium wrote no picture of {page} (status {run.returncode}): "
+                           + " | ".join(tail))
+    return out

@@ -1,0 +1,102 @@
+"""One fin in a meshcat scene: its meshes with the URDF's colours, placed by Pinocchio.
+
+Every visual geometry of :meth:`Fin.geometry_model` becomes a meshcat node
+``<name>/<geometry>``; the node ``<name>`` carries the fin's offset in the scene (world frame =
+the fin's base frame shifted by ``offset`` [m]). Placements come from Pinocchio's forward
+kinematics at a configuration ``q`` of :attr:`Fin.model` (the loop closed beforehand by
+:meth:`Fin.solve`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import meshcat.geometry as mg
+import numpy as np
+import pinocchio as pin
+
+from ..errors import DescriptionError, FinValueError
+from ..fin import Fin
+from .checks import check_name, check_vector3, color_int, translation
+
+def _mesh_geometry(path: str):
+    """meshcat's mesh geometry for an STL, OBJ or COLLADA file (embedded in the scene)."""
+    suffix = Path(path).suffix.lower()
+    if not Path(path).is_file():
+        raise DescriptionError(f"mesh file {path!r} does not exist")
+    if suffix == ".stl":
+        return mg.StlMeshGeometry.from_file(path)
+    if suffix in (".obj", ".dae"):
+        return mg.MeshGeometry(Path(path).read_text(), suffix[1:])
+    raise DescriptionError(f"mesh file {path!r}: the viewer draws .stl, .obj and .dae meshes")
+
+
+class FinDrawing:
+    """The meshes of ``fin`` under the scene path ``name``, offset by ``offset`` [m].
+
+    Args:
+        fin: the fin (its visual geometry model is built once here).
+        vis: a :class:`meshcat.Visualizer` (live or recording).
+        name: the fin's scene path, e.g. ``"fin"`` or ``"fin_3dof"``.
+        offset: where the fin's base frame sits in the scene [m].
+    """
+
+    def __init__(self, fin: Fin, vis, name: str = "fin", offset=(0.0, 0.0, 0.0)):
+        self.fin = fin
+        self.name = check_name(name)
+        self.offset = check_vector3("offset", offset)
+        self.vis = vis
+        self.geometry = fin.geometry_model("visual")
+        self.geometry_data = pin.GeometryData(self.geometry)
+        self.data = fin.model.createData()
+        self.paths = [f"{self.name}/{g.name}" for g in self.geometry.geometryObjects]
+        self._loaded = False
+        self._vertices: list[np.ndarray] | None = None
+
+    def load(self) -> None:
+        """Send the meshes and the offset (once; :meth:`show` calls it)."""
+        for g, path in zip(self.geometry.geometryObjects, self.paths):
+            mesh = _mesh_geometry(g.meshPath)
+            rgba = np.asarray(g.meshColor, dtype=float)
+            material = mg.MeshPhongMaterial(color=color_int(rgba))
+            if rgba[3] < 1.0:
+                material.transparent = True
+                material.opacity = float(rgba[3])
+            self.vis[path].set_object(mesh, material)
+        self.vis[self.name].set_transform(translation(self.offset))
+        self._loaded = True
+
+    def placements(self, q: np.ndarray) -> dict[str, np.ndarray]:
+        """Each mesh's 4x4 placement in the fin's base frame at configuration ``q`` (with the
+        URDF's mesh scale, if any, in its first three columns)."""
+        m = self.fin.model
+        q = np.asarray(q, dtype=float)
+        if q.shape != (m.nq,) or not np.all(np.isfinite(q)):
+            raise FinValueError(f"q must be {m.nq} finite numbers (a configuration of Fin.model), "
+                                f"got shape {q.shape}")
+        pin.forwardKinematics(m, self.data, q)
+        pin.updateGeometryPlacements(m, self.data, self.geometry, self.geometry_data)
+        out = {}
+        for i, (g, path) in enumerate(zip(self.geometry.geometryObjects, self.paths)):
+            T = self.geometry_data.oMg[i].homogeneous.copy()
+            T[:3, :3] = T[:3, :3] * np.asarray(g.meshScale, dtype=float)  # the URDF's mesh scale
+            out[path] = T
+        return out
+
+    def show(self, q: np.ndarray) -> None:
+        """Place the meshes at configuration ``q`` (loading them first if needed)."""
+        if not self._loaded:
+            self.load()
+        for path, T in self.placements(q).items():
+            self.vis[path].set_transform(T)
+
+    def mesh_vertices(self, q: np.ndarray) -> np.ndarray:
+        """All mesh vertices at ``q`` in the scene frame (offset applied) [m], shape (N, 3)."""
+        if self._vertices is None:
+            import trimesh
+
+            self._vertices = [np.asarray(trimesh.load(g.meshPath, force="mesh").vertices, float)
+                              for g in self.geometry.geometryObjects]
+        out = [v @ T[:3, :3].T + T[:3, 3] + self.offset
+               for v, T in zip(self._vertices, self.placements(q).values())]
+        return np.vstack(out)
