@@ -325,11 +325,11 @@ def ball_claim(reach: BetaReach, tilt_by_scenario: dict[int, float]) -> Claim:
     peaks = ", ".join(f"{n}: {t * _DEG:.1f}" for n, t in tilt_by_scenario.items())
     binding = ", ".join(reach.binding) or "none up to 89 deg"
     return Claim(
-        "ball-joint", "§5", f"CPG, alpha_max = {reach.alpha_max * _DEG:g} deg, "
+        "ball-joint", "§5; SPEC §4", f"CPG, alpha_max = {reach.alpha_max * _DEG:g} deg, "
                             f"f = {reach.f:g} Hz, beta_max swept",
         "“we also conducted a study on whether the spherical joint mobility constraint affects "
         "the system movements and whether re-designing could increase the maximum pitching "
-        "angle β_max” (SPEC §4: does the ball joint's ±14° limit β_max?)",
+        "angle β_max”: does the ball joint's ±14° limit β_max?",
         f"beta_max reaches {reach.beta_max * _DEG:.2f} deg, stopped by {binding}; the ball "
         f"tilts {reach.ball_tilt * _DEG:.1f} of {reach.ball_tilt_limit * _DEG:.0f} deg there; "
         f"peak tilt per scenario (deg) {peaks}",
@@ -344,26 +344,28 @@ def ball_claim(reach: BetaReach, tilt_by_scenario: dict[int, float]) -> Claim:
 
 
 # -- the paper's claims, all together --------------------------------------------------------
-_PAPER = {
-    1: ("§3.1, scenario 1",
-        "“the point T_f describes a curve similar to a linear arc, while the actuated joints "
-        "reach values around θ1,5 > 50° and θ1,5 < −50°”"),
-    2: ("§3.1, scenario 2",
-        "“the values computed for the actuated joints are lower when the third DoF is switched "
-        "on: θ1,5 > 25° and θ1,5 < −25°”; the tip path “looks more similar to the natural manta "
-        "ray movement, that is, the ∞ shape”"),
-    3: ("§3.2, scenario 3",
-        "“The curve described by the end-effector T_f is, again, shaped like a linear arc […] "
-        "similar to those obtained with the CPG approach: −50° > θ1,5 > 50°”"),
-    4: ("§3.2, scenario 4",
-        "“T_f describes an elliptic curve […] the parameters associated with active joints are "
-        "lower than in Scenario 3, that is, θ1,5 > 25° and θ1,5 < −25°”"),
+_SERVO_WORDS = {
+    1: ("§3.1, scenario 1", "“the actuated joints reach values around θ1,5 > 50° and θ1,5 < −50°”"),
+    2: ("§3.1, scenario 2", "“the values computed for the actuated joints are lower when the third "
+                            "DoF is switched on: θ1,5 > 25° and θ1,5 < −25°”"),
+    3: ("§3.2, scenario 3", "“The parameters related to the actuated joints are similar to those "
+                            "obtained with the CPG approach: −50° > θ1,5 > 50°”"),
+    4: ("§3.2, scenario 4", "“the parameters associated with active joints are lower than in "
+                            "Scenario 3, that is, θ1,5 > 25° and θ1,5 < −25°”"),
+}
+_TIP_WORDS = {
+    1: ("§3.1, scenario 1", "“the point T_f describes a curve similar to a linear arc”"),
+    2: ("§3.1, scenario 2", "the tip path “looks more similar to the natural manta ray movement, "
+                            "that is, the ∞ shape”"),
+    3: ("§3.2, scenario 3", "“The curve described by the end-effector T_f is, again, shaped like a "
+                            "linear arc”"),
+    4: ("§3.2, scenario 4", "“The movement of the end-effector, T_f, describes an elliptic curve”"),
 }
 HALVING_WORDS = ("“the transformation of α_max into α1 and α2 supposes a reduction in the angular "
-                 "displacements in the actuated joints” (§5); θ1,5 beyond ±50° without, ±25° "
-                 "with the third DoF (§3): roughly half")
-LOOP_WORDS = ("the tip path changes from a “linear arc” (2-DoF) to an “∞ shape” (CPG) or an "
-              "“elliptic curve” (natural) with the third DoF (§3)")
+                 "displacements in the actuated joints” (§5), from θ1,5 beyond ±50° to beyond "
+                 "±25° (§3): roughly half")
+LOOP_WORDS = ("the tip path turns from a “linear arc” (2-DoF) into an “∞ shape” (CPG) or an "
+              "“elliptic curve” (natural) with the third DoF")
 ENERGY_WORDS = ("“the hypothesis is that it could reduce the power consumption” (§1); “it is "
                 "possible to increase the autonomy of the robot due to the reduction in energy "
                 "consumption by the actuators of the spatial parallel mechanism” (§5)")
@@ -375,11 +377,11 @@ def scenario_claims(studies: dict[int, Study]) -> list[Claim]:
     out = []
     for n, threshold in ((1, EXCURSION_2DOF), (2, EXCURSION_3DOF), (3, EXCURSION_2DOF),
                          (4, EXCURSION_3DOF)):
-        source, words = _PAPER[n]
+        source, words = _SERVO_WORDS[n]
         out.append(excursion_claim(f"s{n}-servos", source, s[n], threshold, words,
                                    f"scenario {n}"))
     for n, kind in ((1, "arc"), (2, "figure_eight"), (3, "arc"), (4, "ellipse")):
-        source, words = _PAPER[n]
+        source, words = _TIP_WORDS[n]
         out.append(shape_claim(f"s{n}-tip", source, s[n], kind, words, f"scenario {n}"))
     return out
 

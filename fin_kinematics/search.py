@@ -15,8 +15,8 @@ from .errors import FinError, FinValueError
 from .fin import Fin
 from .inputs import Motion, cpg
 from .limits import TOLERANCE
-from .study import Study, measure
-from .trajectory import solve_trajectory
+from .study import Study, measure, tip_flap_angle
+from .trajectory import Trajectory, solve_trajectory
 from .validation import finite_number
 
 
@@ -31,18 +31,19 @@ def match_tip_swing(fin: Fin, motion: Motion, k: float, target: float, *,
         raise FinValueError(f"target = {target} rad is the tip's flap-angle range: it must lie in "
                             f"(0, pi)")
 
-    def swing(s: float) -> tuple[float, Study]:
-        st = measure(solve_trajectory(fin, motion.scaled(alpha=s), k, check_limits=False))
-        return st.tip.flap_angle.width - target, st
+    def swing(s: float) -> tuple[float, Trajectory]:
+        tr = solve_trajectory(fin, motion.scaled(alpha=s), k, check_limits=False)
+        flap = tip_flap_angle(tr.tip)
+        return float(flap.max() - flap.min()) - target, tr
 
-    s0, (g0, st0) = 1.0, swing(1.0)
+    s0, (g0, tr0) = 1.0, swing(1.0)
     if abs(g0) <= tol:
-        return s0, st0
+        return s0, measure(tr0)
     s1 = target / (g0 + target)                  # the swing is nearly proportional to s
-    g1, st1 = swing(s1)
+    g1, tr1 = swing(s1)
     for _ in range(max_iterations):
         if abs(g1) <= tol:
-            return s1, st1
+            return s1, measure(tr1)
         if g1 == g0:
             break
         s2 = s1 - g1 * (s1 - s0) / (g1 - g0)
@@ -50,7 +51,7 @@ def match_tip_swing(fin: Fin, motion: Motion, k: float, target: float, *,
             break
         s0, g0 = s1, g1
         s1 = s2
-        g1, st1 = swing(s1)
+        g1, tr1 = swing(s1)
     raise FinValueError(f"no flap scale gives a tip swing of {math.degrees(target):.3f} deg with "
                         f"k = {k:g} (last scale {s1:.4g}, swing off by "
                         f"{math.degrees(g1):.3g} deg)")
@@ -87,31 +88,55 @@ class BetaReach:
 def beta_max_reach(fin: Fin, *, alpha_max: float = math.radians(60), f: float = 0.15,
                    k: float = 1.0, duration: float = 6.6, rate: float = 100.0,
                    tol: float = math.radians(0.01)) -> BetaReach:
-    """Bisect the CPG's beta_max (eqs. 19-20) over (0, 90) deg for the largest value at which
-    every sample keeps every limit; the other inputs as given (defaults: §3)."""
+    """The largest CPG beta_max (eqs. 19-20) in (0, 89] deg at which every sample keeps every
+    limit, the other inputs as given (defaults: §3), bracketed to ``tol`` [rad].
 
-    def broken(beta_max: float) -> tuple[tuple[str, ...], float]:
+    Feasible runs carry no slope (the strokes rest on their lower bounds whenever beta = 0), so
+    the search works from the infeasible side: there the worst violation (each limit's margin
+    divided by its range) grows smoothly with beta_max, and the secant through the last two
+    infeasible runs predicts where it vanishes; a prediction within ``tol`` of the bracket's top
+    is checked from below. Where the secant cannot help, the bracket is bisected.
+    """
+    alpha_max = finite_number("alpha_max", alpha_max, "rad")
+    tol = finite_number("tol", tol, "rad")
+    if not tol > 0:
+        raise FinValueError(f"tol = {tol} rad must be > 0")
+    span = {lim.name: (lim.upper - lim.lower) or 1.0 for lim in fin.limits}
+
+    def evaluate(beta_max: float) -> tuple[float, tuple[str, ...], float]:
+        """(worst normalised margin, broken limits, largest ball tilt) at beta_max."""
         try:
             tr = solve_trajectory(fin, cpg(f, alpha_max, beta_max, duration, rate), k,
                                   check_limits=False)
-        except FinError:                 # the loop cannot close (|theta_5 - theta_1| >= 90 deg)
-            return ("closure",), math.nan
+        except FinError:                 # the loop cannot close
+            return -math.inf, ("closure",), math.nan
         names = tuple(n for n, m in tr.margins.items() if m.min() < -TOLERANCE)
-        return names, float(tr.ball_tilt.max())
+        worst = min(float(m.min()) / span[n] for n, m in tr.margins.items())
+        return worst, names, float(tr.ball_tilt.max())
 
     lo, hi = 0.0, math.radians(89.0)
-    names, tilt_lo = broken(lo)
+    _, names, tilt_lo = evaluate(lo)
     if names:
         raise FinValueError(f"the CPG with alpha_max = {math.degrees(alpha_max):g} deg, f = {f:g} "
                             f"Hz, k = {k:g} breaks {', '.join(names)} even at beta_max = 0")
-    hi_names, _ = broken(hi)
+    g, hi_names, tilt = evaluate(hi)
     if not hi_names:
-        return BetaReach(hi, hi, (), broken(hi)[1], fin.limits["ball_tilt"].upper, alpha_max, f, k)
+        return BetaReach(hi, hi, (), tilt, fin.limits["ball_tilt"].upper, alpha_max, f, k)
+    bad = [(hi, g)] if math.isfinite(g) else []
     while hi - lo > tol:
-        mid = 0.5 * (lo + hi)
-        names, tilt = broken(mid)
+        x = None
+        if len(bad) >= 2:
+            (b1, g1), (b2, g2) = bad[-2:]
+            if g1 != g2:
+                x = b2 - g2 * (b2 - b1) / (g2 - g1)
+                x = hi - 0.999 * tol if hi - x < tol else x + 0.25 * tol
+        if x is None or not lo < x < hi:
+            x = 0.5 * (lo + hi)
+        g, names, tilt = evaluate(x)
         if names:
-            hi, hi_names = mid, names
+            hi, hi_names = x, names
+            if math.isfinite(g):
+                bad.append((x, g))
         else:
-            lo, tilt_lo = mid, tilt
+            lo, tilt_lo = x, tilt
     return BetaReach(lo, hi, hi_names, tilt_lo, fin.limits["ball_tilt"].upper, alpha_max, f, k)

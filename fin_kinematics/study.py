@@ -458,6 +458,14 @@ def fit_ellipse(u: np.ndarray, v: np.ndarray) -> Ellipse | None:
                    float(b * scale), float(angle), float(rms * scale))
 
 
+def tip_flap_angle(xyz: np.ndarray) -> np.ndarray:
+    """The tip's flap angle about the motor axis [rad], atan2(z, |y|) (URDF frame; y toward the
+    tip of a left fin, -y of a right one)."""
+    xyz = np.asarray(xyz, dtype=float)
+    side = 1.0 if np.mean(xyz[:, 1]) >= 0 else -1.0
+    return np.arctan2(xyz[:, 2], side * xyz[:, 1])
+
+
 def tip_path(xyz: np.ndarray) -> TipPath:
     """The shape measures of a tip path ``xyz`` (N, 3) [m] (URDF frame; flapping plane y-z)."""
     xyz = np.asarray(xyz, dtype=float)
@@ -466,7 +474,7 @@ def tip_path(xyz: np.ndarray) -> TipPath:
     y, z = xyz[:, 1], xyz[:, 2]
     side = 1.0 if np.mean(y) >= 0 else -1.0      # left fin: +y; right fin: -y
     planar = np.stack([side * y, z], 1)
-    flap = np.arctan2(z, side * y)
+    flap = tip_flap_angle(xyz)
     radius = np.hypot(y, z)
     d = np.diff(xyz, axis=0)
     ccw, cw = enclosed_area(side * y, z)
