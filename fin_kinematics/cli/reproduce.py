@@ -1,0 +1,44 @@
+"""``fin-kinematics reproduce``: the paper's §3 study, written to a folder (default ./fin-report)."""
+
+from __future__ import annotations
+
+import json
+import time
+
+from ..fin import load
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "reproduce", help="the paper's four scenarios, measured against its claims",
+        description="Solve the paper's four scenarios (§3; SPEC §4) and the like-for-like pairs, "
+                    "check each of the paper's claims, and write summary.md, summary.json, one "
+                    "CSV per scenario and PNG plots into --out.")
+    p.add_argument("--out", default="fin-report", metavar="DIR",
+                   help="output folder, created if missing (default: ./fin-report)")
+    p.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                   help="samples per second of every run (default 100)")
+    p.add_argument("--urdf", help="a fin URDF (default: the packaged urdf/fin.urdf)")
+    p.add_argument("--no-plots", dest="plots", action="store_false", help="skip the PNG plots")
+    p.add_argument("--json", action="store_true",
+                   help="print summary.json to stdout instead of the short summary")
+    p.set_defaults(func=_reproduce)
+
+
+def _reproduce(args) -> int:
+    from ..report import reproduce
+    start = time.perf_counter()
+    command = f"fin-kinematics reproduce --out {args.out}"
+    if args.rate != 100.0:
+        command += f" --rate {args.rate:g}"
+    report, files = reproduce(args.out, load(args.urdf), args.rate, plots=args.plots,
+                              command=command)
+    if args.json:
+        print(json.dumps(json.loads(files["summary.json"].read_text()), indent=1))
+        return 0
+    print(f"the paper's §3 study: {len(report.runs)} scenarios, {len(report.comparisons)} pairs, "
+          f"{len(report.claims)} claims ({time.perf_counter() - start:.1f} s)")
+    for c in report.claims:
+        print(f"  {c.id:<15} {c.verdict:<14} {c.subject}")
+    print(f"wrote {len(files)} files into {args.out}/: {', '.join(sorted(files))}")
+    return 0

@@ -1,0 +1,120 @@
+"""``fin-kinematics study``: the §3 study for any input (CPG, natural, a CSV signal) at any k."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+from ..errors import FinValueError
+from ..fin import load
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "study", help="the §3 study for your own signal, f, amplitudes and k",
+        description="Solve an input at one or more flap shares k (eq. 27; k = 1 is the 2-DoF "
+                    "fin), measure each run (joint ranges against limits, tip-path shape, servo "
+                    "travel and speed) and compare every k with the first. Angles in degrees.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    src = p.add_argument_group("input")
+    src.add_argument("--input", choices=("cpg", "natural"), default="cpg",
+                     help="the CPG (eqs. 19-20) or the natural manta motion (eqs. 28-29)")
+    src.add_argument("--signal", metavar="CSV",
+                     help="a signal file instead: header t_s, alpha_deg, beta_deg "
+                          "(or alpha_rad, beta_rad)")
+    src.add_argument("--f", type=float, default=0.15, metavar="HZ", help="CPG frequency")
+    src.add_argument("--alpha-max", type=float, default=60.0, metavar="DEG",
+                     help="CPG flap amplitude")
+    src.add_argument("--beta-max", type=float, default=25.0, metavar="DEG",
+                     help="CPG pitch amplitude")
+    src.add_argument("--phase", type=float, default=0.0, metavar="S",
+                     help="natural motion's phase phi; t + phi must stay in [0, 6.6] s")
+    src.add_argument("--duration", type=float, default=6.6, metavar="S", help="run length")
+    src.add_argument("--rate", type=float, default=100.0, metavar="HZ", help="samples per second")
+    src.add_argument("--alpha-scale", type=float, default=1.0,
+                     help="scale the flap alpha (§3.2 uses 0.72 for the 2-DoF fin)")
+    src.add_argument("--beta-scale", type=float, default=1.0,
+                     help="scale the pitch beta (§3.2 uses 0.7)")
+    src.add_argument("--period", type=float, default=None, metavar="S",
+                     help="the signal's period for per-cycle measures (CPG: 1/f; otherwise "
+                          "the whole run counts as one cycle)")
+    p.add_argument("--k", type=float, nargs="+", default=[1.0, 0.4], metavar="K",
+                   help="flap shares on the spatial mechanism, in [0, 1]; the first is the "
+                        "baseline")
+    p.add_argument("--match-tip-swing", action="store_true",
+                   help="also compare each k with the baseline at the baseline's tip swing")
+    p.add_argument("--out", metavar="DIR",
+                   help="write summary.md, summary.json, a CSV per run and plots there")
+    p.add_argument("--no-plots", dest="plots", action="store_false", help="with --out: no PNGs")
+    p.add_argument("--urdf", help="a fin URDF (default: the packaged urdf/fin.urdf)")
+    p.add_argument("--json", action="store_true", help="print the study as JSON")
+    p.add_argument("--no-check-limits", dest="check_limits", action="store_false",
+                   help="flag a run that breaks a limit instead of failing on its first sample")
+    p.set_defaults(func=_study)
+
+
+def motion_from_args(args):
+    """The input the options describe (SI inside)."""
+    from ..inputs import cpg, natural, read_signal
+    if args.signal:
+        m = read_signal(args.signal, period=args.period)
+    elif args.input == "natural":
+        m = natural(args.phase, args.duration, args.rate)
+    else:
+        m = cpg(args.f, math.radians(args.alpha_max), math.radians(args.beta_max),
+                args.duration, args.rate)
+    if args.period is not None and not args.signal:
+        if not args.period > 0:
+            raise FinValueError(f"--period = {args.period} s must be > 0")
+        from dataclasses import replace
+        m = replace(m, period=args.period)
+    if (args.alpha_scale, args.beta_scale) != (1.0, 1.0):
+        m = m.scaled(args.alpha_scale, args.beta_scale)
+    return m
+
+
+def command_line(args) -> str:
+    """The options as one canonical command line (for the report's "made by")."""
+    parts = ["fin-kinematics", "study"]
+    if args.signal:
+        parts += ["--signal", args.signal]
+    elif args.input == "natural":
+        parts += ["--input", "natural", "--phase", f"{args.phase:g}", "--duration",
+                  f"{args.duration:g}", "--rate", f"{args.rate:g}"]
+    else:
+        parts += ["--f", f"{args.f:g}", "--alpha-max", f"{args.alpha_max:g}", "--beta-max",
+                  f"{args.beta_max:g}", "--duration", f"{args.duration:g}", "--rate",
+                  f"{args.rate:g}"]
+    for opt, v in (("--alpha-scale", args.alpha_scale), ("--beta-scale", args.beta_scale)):
+        if v != 1.0:
+            parts += [opt, f"{v:g}"]
+    if args.period is not None:
+        parts += ["--period", f"{args.period:g}"]
+    parts += ["--k", *(f"{k:g}" for k in args.k)]
+    if args.match_tip_swing:
+        parts.append("--match-tip-swing")
+    if not args.check_limits:
+        parts.append("--no-check-limits")
+    if args.out:
+        parts += ["--out", args.out]
+    return " ".join(parts)
+
+
+def _study(args) -> int:
+    from ..report import runs_table, signal_report
+    motion = motion_from_args(args)
+    report = signal_report(load(args.urdf), motion, args.k, check_limits=args.check_limits,
+                           match_tip_swing=args.match_tip_swing,
+                           command=command_line(args))
+    files = report.write(args.out, plots=args.plots) if args.out else {}
+    if args.json:
+        print(json.dumps(report.to_dict(), indent=1, allow_nan=False))
+        return 0
+    print(f"study of {motion.name}: {len(motion.t)} samples over {motion.duration:g} s")
+    print(runs_table(report))
+    for c in report.claims:
+        print(f"  {c.id:<15} {c.verdict:<14} {c.subject}: {c.measured}")
+    if files:
+        print(f"wrote {len(files)} files into {args.out}/: {', '.join(sorted(files))}")
+    return 0
