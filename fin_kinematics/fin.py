@@ -180,7 +180,12 @@ def load(urdf: str | Path | None = None, *, prefix: str = "", **xacro_args: obje
         return Fin.from_urdf(urdf, prefix=prefix)
     if not xacro_args and not prefix:
         return Fin.from_urdf(URDF_PATH)
+    from .description.parameters import default_parameters, resolve_parameters
     from .description.xacro import render
+    # design parameters among the args: numbers, finite, > 0 where they must be (a length <= 0
+    # raises FinValueError naming it instead of building a fin that cannot close)
+    known = default_parameters()
+    resolve_parameters({n: v for n, v in xacro_args.items() if n in known})
     if prefix:
         xacro_args["prefix"] = prefix
     return Fin(render(xacro_args), prefix=prefix)
