@@ -15,11 +15,13 @@ from pathlib import Path
 
 from ..errors import FinError, FinValueError
 
-#: Flags for a headless, offline, GPU-less Chromium.
+#: Flags for a headless, offline, GPU-less Chromium. No host name resolves (only 127.0.0.1 is
+#: reachable, for the live viewer): neither a page nor Chromium's own services reach the network.
 FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader",
          "--enable-unsafe-swiftshader", "--disable-background-networking",
          "--disable-component-update", "--no-first-run", "--disable-sync", "--disable-quic",
-         "--hide-scrollbars", "--mute-audio")
+         "--hide-scrollbars", "--mute-audio",
+         "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1")
 CANDIDATES = ("chromium", "chromium-browser", "google-chrome")
 
 
@@ -54,13 +56,19 @@ def check_size(size: object) -> tuple[int, int]:
 
 def screenshot(page: str | Path, out: str | Path, *, size: tuple[int, int] = (1200, 800),
                virtual_time: int = 1500, timeout: float = 90.0, extra_flags=()) -> Path:
-    """Render the HTML file ``page`` in headless Chromium and write a PNG of ``size`` to ``out``.
+    """Render ``page`` (an HTML file, or a live viewer's ``http://127.0.0.1:...`` address) in
+    headless Chromium and write a PNG of ``size`` to ``out``.
 
     Raises :class:`BrowserError` when Chromium is missing, fails, or writes no picture.
     """
-    page, out = Path(page).resolve(), Path(out).resolve()
-    if not page.is_file():
-        raise FinValueError(f"page {str(page)!r} does not exist")
+    if isinstance(page, str) and page.startswith("http://127.0.0.1:"):
+        target = page
+    else:
+        page = Path(page).resolve()
+        if not page.is_file():
+            raise FinValueError(f"page {str(page)!r} does not exist")
+        target = page.as_uri()
+    out = Path(out).resolve()
     w, h = check_size(size)
     if isinstance(virtual_time, bool) or not isinstance(virtual_time, int) or virtual_time < 0:
         raise FinValueError(f"virtual_time = {virtual_time!r} must be an integer >= 0 [ms]")
@@ -74,7 +82,7 @@ def screenshot(page: str | Path, out: str | Path, *, size: tuple[int, int] = (12
     with tempfile.TemporaryDirectory(prefix="fin-chromium-") as profile:
         cmd = [exe, *FLAGS, f"--user-data-dir={profile}", f"--window-size={w},{h}",
                f"--virtual-time-budget={virtual_time}", f"--screenshot={out}", *extra_flags,
-               page.as_uri()]
+               target]
         try:
             run = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True,
                                  timeout=timeout)

@@ -1,0 +1,140 @@
+"""The viewer in a real browser: Debian's Chromium, headless, software WebGL, no name resolution
+(:data:`fin_kinematics.viz.browser.FLAGS`: only 127.0.0.1 is reachable).
+
+These tests skip when Chromium is missing, and fail instead when FIN_REQUIRE_BROWSER=1 (CI).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from fin_kinematics.viz import Viewer, find_chromium, screenshot
+
+from viz_support import bbox, foreground, iou
+
+pytestmark = pytest.mark.browser
+
+ROOT = Path(__file__).resolve().parents[1]
+README_PNG = ROOT / "docs" / "img" / "fin.png"
+#: The command that makes README_PNG (the README documents the same).
+README_COMMAND = ("snapshot", "--scenario", "1", "--compare", "--time", "1.0", "--out")
+
+
+@pytest.fixture(scope="session", autouse=True)
+def chromium():
+    path = find_chromium()
+    if path is None:
+        msg = "Chromium is not installed (apt-get install chromium)"
+        if os.environ.get("FIN_REQUIRE_BROWSER") == "1":
+            pytest.fail(f"{msg}, and FIN_REQUIRE_BROWSER=1")
+        pytest.skip(msg)
+    return path
+
+
+def _png(path: Path) -> np.ndarray:
+    return np.asarray(Image.open(path).convert("RGB"))
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "fin_kinematics", *args], capture_output=True,
+                          text=True, timeout=180)
+
+
+def _projected_box(viewer: Viewer, points: np.ndarray, w: int, h: int):
+    px, depth = viewer.camera.project(points, w, h)
+    assert np.all(depth > 0)
+    return (int(np.floor(px[:, 0].min())), int(np.floor(px[:, 1].min())),
+            int(np.ceil(px[:, 0].max())), int(np.ceil(px[:, 1].max())))
+
+
+def _inside(mask: np.ndarray, box, pad: int = 0) -> np.ndarray:
+    x0, y0, x1, y1 = box
+    sel = np.zeros_like(mask)
+    sel[max(0, y0 - pad):y1 + pad + 1, max(0, x0 - pad):x1 + pad + 1] = True
+    return sel
+
+
+def test_the_fin_is_drawn_where_the_camera_puts_it(fin, tmp_path):
+    w, h = 900, 600
+    v = Viewer()
+    s = fin.inverse(np.radians(30), np.radians(20), 0.4)
+    v.show(s, fin=fin)
+    v.fit_camera(aspect=w / h)
+    page = v.save_html(tmp_path / "still.html", controls=False)
+    shot = _png(screenshot(page, tmp_path / "still.png", size=(w, h), virtual_time=500))
+    assert shot.shape == (h, w, 3)
+    mask = foreground(shot)
+    expected = _projected_box(v, v.drawings["fin"].mesh_vertices(s.q), w, h)
+    near = _inside(mask, expected, pad=3)
+    share_in_box = mask[_inside(mask, expected)].mean()
+    share_outside = (mask & ~near).sum() / mask.sum()
+    overlap = iou(bbox(mask), expected)
+    print(f"\nstill: fin pixels {mask.mean():.1%} of the picture, {share_in_box:.1%} of the "
+          f"projected box; {share_outside:.2%} of them outside it; box IoU {overlap:.3f}")
+    assert share_in_box > 0.15
+    assert share_outside < 0.01
+    assert overlap > 0.9
+
+
+def test_the_offline_animation_plays(tmp_path):
+    w, h = 900, 600
+    page = tmp_path / "scenario2.html"
+    out = _cli("animate", "--scenario", "2", "--out", str(page))
+    assert out.returncode == 0, out.stderr
+    early = _png(screenshot(page, tmp_path / "t1.png", size=(w, h), virtual_time=1000))
+    late = _png(screenshot(page, tmp_path / "t3.png", size=(w, h), virtual_time=3000))
+    changed = np.abs(early.astype(int) - late.astype(int)).max(axis=2) > 40
+    fg_early, fg_late = foreground(early), foreground(late)
+    print(f"\nanimation: fin pixels {fg_early.mean():.1%} at 1 s and {fg_late.mean():.1%} at 3 s; "
+          f"{changed.mean():.2%} of the pixels changed between them")
+    assert fg_early.mean() > 0.03 and fg_late.mean() > 0.03
+    assert changed.mean() > 0.01
+    # what changed is the fin moving, not the page: the control bar and the corners stay put
+    assert not changed[:, :8].any() and not changed[-8:, :].any()
+
+
+def test_the_live_viewer_draws_the_fin(fin, tmp_path):
+    w, h = 900, 600
+    with Viewer.live(port=0) as v:
+        s = fin.inverse(np.radians(-20), np.radians(10), 1.0)
+        v.show(s, fin=fin)
+        v.fit_camera(aspect=w / h)
+        shot = _png(screenshot(v.url, tmp_path / "live.png", size=(w, h), virtual_time=1500))
+        expected = _projected_box(v, v.drawings["fin"].mesh_vertices(s.q), w, h)
+    mask = foreground(shot)
+    mask[:24] = False  # the rows of meshcat's control bar ("Open Controls", top right)
+    share_in_box = mask[_inside(mask, expected)].mean()
+    overlap = iou(bbox(mask), expected)
+    print(f"\nlive: {share_in_box:.1%} of the projected box is fin; box IoU {overlap:.3f}")
+    assert share_in_box > 0.15
+    assert overlap > 0.9
+
+
+def test_snapshot_writes_the_picture(tmp_path):
+    out = _cli("snapshot", "--alpha", "30", "--beta", "20", "--k", "0.4", "--size", "600x400",
+               "--out", str(tmp_path / "s.png"), "--html", str(tmp_path / "s.html"))
+    assert out.returncode == 0, out.stderr
+    shot = _png(tmp_path / "s.png")
+    assert shot.shape == (400, 600, 3)
+    assert foreground(shot).mean() > 0.05
+    assert (tmp_path / "s.html").stat().st_size > 100_000
+
+
+def test_the_readme_picture_is_what_its_command_draws(tmp_path):
+    assert README_PNG.is_file(), f"{README_PNG} is missing"
+    out = _cli(*README_COMMAND, str(tmp_path / "fin.png"))
+    assert out.returncode == 0, out.stderr
+    now, committed = _png(tmp_path / "fin.png"), _png(README_PNG)
+    assert now.shape == committed.shape
+    differ = (np.abs(now.astype(int) - committed.astype(int)).max(axis=2) > 40).mean()
+    print(f"\nREADME picture: {differ:.3%} of the pixels differ from a fresh rendering")
+    assert differ < 0.01, ("docs/img/fin.png is out of date: regenerate it with "
+                           "fin-kinematics " + " ".join(README_COMMAND) + " docs/img/fin.png")
+    assert foreground(committed).mean() > 0.03
