@@ -12,7 +12,7 @@ import sys
 from ..errors import FinError
 
 #: Subcommand modules; each defines ``register(subparsers)``, which sets ``func(args) -> int``.
-COMMANDS = ("solve", "urdf", "view", "animate", "snapshot")
+COMMANDS = ("solve", "urdf", "view", "animate", "snapshot", "workspace", "reproduce", "study")
 
 
 class _Parser(argparse.ArgumentParser):
