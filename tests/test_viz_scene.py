@@ -298,3 +298,16 @@ def test_page_has_no_reference_outside_itself(fin):
 def test_empty_page_still_loads_the_viewer():
     page = static_page([], controls=False)
     assert page_commands(page) == [] and "display: none" in page
+
+
+def test_inline_embeds_the_whole_page(fin):
+    import html
+
+    v = Viewer()
+    v.show(fin.inverse(0.2, 0.1), fin=fin)
+    cell = v.inline(height=300).data
+    m = re.search(r'srcdoc="([^"]*)"', cell)
+    assert m and "height: 300px" in cell
+    assert html.unescape(m.group(1)) == v.html()
+    with pytest.raises(fk.FinValueError, match="height = 5"):
+        v.inline(height=5)

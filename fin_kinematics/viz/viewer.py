@@ -354,8 +354,8 @@ class Viewer:
         if isinstance(height, bool) or not isinstance(height, int) or not 100 <= height <= 4000:
             raise FinValueError(f"height = {height!r} must be an integer in [100, 4000] pixels")
         doc = _html.escape(self.html(), quote=True)
-        return HTML(f'<iframe srcdoc="{doc}" style="width: 100%; height: {height}px; '
-                    f'border: none"></iframe>')
+        return HTML(f'<div class="fin-kinematics-viewer"><iframe srcdoc="{doc}" '
+                    f'style="width: 100%; height: {height}px; border: none"></iframe></div>')
 
     def _repr_html_(self) -> str:
         return self.inline().data
