@@ -119,13 +119,17 @@ def _view(*args):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
-def test_view_prints_the_url_serves_and_stops_cleanly_on_ctrl_c():
-    p = _view("--scenario", "2", "--compare", "--port", "0")
+@pytest.mark.parametrize("args, showing", [
+    (("--scenario", "2", "--compare"), "showing scenario 1: 2-DoF"),    # played, two fins
+    (("--alpha", "30", "--beta", "20", "--k", "0.4"), "showing k = 0.4: alpha 30.0 deg"),  # still
+])
+def test_view_prints_the_url_serves_and_stops_cleanly_on_ctrl_c(args, showing):
+    p = _view(*args, "--port", "0")
     try:
         first = p.stdout.readline()
         assert first.startswith("fin-kinematics view: http://127.0.0.1:"), first
         url = first.split()[-1]
-        assert "showing scenario 1: 2-DoF" in p.stdout.readline()
+        assert showing in p.stdout.readline()
         assert p.stdout.readline().strip() == "Ctrl-C to stop"
         (server,) = _children(p.pid)
         socks = listening_sockets(server)

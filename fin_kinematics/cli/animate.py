@@ -26,6 +26,8 @@ def register(sub) -> None:
 def _run(args: argparse.Namespace) -> int:
     if args.out.suffix.lower() not in (".html", ".htm"):
         raise FinValueError(f"--out {str(args.out)!r} must end in .html")
+    if not args.fps > 0:
+        raise FinValueError(f"--fps {args.fps:g} must be > 0 (keyframes per second)")
     fin = scene_args.fin_of(args)
     shown = scene_args.items(args, fin)
     viewer = Viewer()

@@ -6,9 +6,10 @@ import argparse
 import time
 import webbrowser
 
+from ..errors import FinValueError
 from ..trajectory import Trajectory
 from ..viz import Viewer
-from ..viz.server import DEFAULT_PORT
+from ..viz.server import DEFAULT_PORT, check_port
 from . import scene_args
 
 
@@ -28,6 +29,9 @@ def register(sub) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
+    if not args.speed > 0:
+        raise FinValueError(f"--speed {args.speed:g} must be > 0 (1: real time)")
+    check_port(args.port)
     fin = scene_args.fin_of(args)
     shown = scene_args.items(args, fin)
     viewer = Viewer.live(args.port)
