@@ -35,7 +35,7 @@ Rules (r = 3-DoF value / 2-DoF value; rho = loop opening / path extent, see
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from .compare import Comparison
 from .search import BetaReach
@@ -74,6 +74,7 @@ class Claim:
         verdict: :data:`HOLDS`, :data:`PARTLY` or :data:`FAILS`.
         like_for_like: for a claim about a pair: whether the pair is like-for-like; None for a
             claim about one run.
+        note: context (why a pair is or is not like-for-like) and borderline flags.
     """
 
     id: str
@@ -86,7 +87,6 @@ class Claim:
     verdict: str
     like_for_like: bool | None = None
     note: str = ""
-    extra: dict = field(default_factory=dict, repr=False)
 
     def to_dict(self) -> dict:
         return {"id": self.id, "source": self.source, "subject": self.subject,

@@ -2,7 +2,8 @@
 
 - :func:`cpg`: the sinusoidal CPG of eqs. 19-20.
 - :func:`natural`: the natural manta motion of eqs. 28-29, a fit valid on t + phi in [0, 6.6] s.
-- :func:`signal`: any user signal (arrays of t, alpha, beta); :func:`read_signal` reads one from CSV.
+- :func:`signal`: any user signal (arrays of t, alpha, beta); :func:`read_signal` reads one
+  from CSV.
 
 The split of the flap between the spatial mechanism and the compliant joint (eq. 27) is the ``k``
 of :func:`fin_kinematics.inverse.servo_angles`; the amplitude scalings of §3.2 are

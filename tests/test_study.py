@@ -233,7 +233,8 @@ def test_beta_max_reach_is_the_dz4_stroke():
 # -- the verdict rules on numbers --------------------------------------------------------------
 def _servos(lo1, hi1, lo5, hi5):
     d = math.radians
-    return SimpleNamespace(joints={"theta_1": Span(d(lo1), d(hi1)), "theta_5": Span(d(lo5), d(hi5))})
+    return SimpleNamespace(joints={"theta_1": Span(d(lo1), d(hi1)),
+                                   "theta_5": Span(d(lo5), d(hi5))})
 
 
 @pytest.mark.parametrize("spans, verdict, n", [
@@ -263,3 +264,13 @@ def test_cpg_inside_the_reachable_range_closes_at_every_sample(f, alpha_max, bet
     tr = solve_trajectory(FIN, m, k, check_limits=True)     # raises if a limit broke
     assert np.all(tr.residual <= 1e-10)
     assert tr.feasible.all()
+
+
+def test_scenario_presets_measure_their_own_input():
+    from fin_kinematics.scenarios import scenario
+    s4 = scenario(4).study(FIN, rate=20.0)
+    assert s4.k == 0.3 and s4.samples == 133
+    m = scenario(4).motion(rate=20.0)
+    t1, t5 = servo_oracle(m.alpha, m.beta, 0.3)
+    assert s4.joints["theta_5"].upper == pytest.approx(t5.max(), abs=1e-9)
+    assert s4.joints["beta"].upper == pytest.approx(m.beta.max())

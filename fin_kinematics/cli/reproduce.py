@@ -1,4 +1,4 @@
-"""``fin-kinematics reproduce``: the paper's §3 study, written to a folder (default ./fin-report)."""
+"""``fin-kinematics reproduce``: the paper's §3 study, written into a folder (./fin-report)."""
 
 from __future__ import annotations
 
