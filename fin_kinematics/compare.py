@@ -20,9 +20,10 @@ from .scenarios import scenario
 from .search import match_tip_swing
 from .study import Study, run
 
-#: The ratios a comparison reports: candidate / baseline.
+#: The ratios a comparison reports: candidate / baseline. The tip path's area and opening are
+#: compared as values only: a retraced 2-DoF path has none, and a ratio to round-off means nothing.
 RATIOS = ("servo_peak", "theta_1_width", "theta_5_width", "spm_travel", "spm_rms_speed",
-          "total_travel", "tip_flap_range", "tip_area", "tip_opening")
+          "total_travel", "tip_flap_range")
 
 
 @dataclass(frozen=True)
