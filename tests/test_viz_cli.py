@@ -73,7 +73,8 @@ def test_animate_shows_a_fin_that_breaks_a_limit_with_a_note(tmp_path):
     (("view", "--port", "70000"), "port = 70000 must be an integer in [0, 65535]"),
     (("view", "--speed", "-1"), "--speed -1 must be > 0"),
     (("snapshot", "--size", "12", "--out", "x.png"), "WIDTHxHEIGHT"),
-    (("snapshot", "--size", "10x10", "--out", "x.png"), "width = 10 must be an integer in [16, 4096]"),
+    (("snapshot", "--size", "10x10", "--out", "x.png"),
+     "width = 10 must be an integer in [16, 4096]"),
     (("snapshot", "--scenario", "1", "--time", "9", "--out", "x.png"), "time = 9 s must lie in"),
     (("snapshot", "--out", "x.jpg"), "must end in .png"),
 ])

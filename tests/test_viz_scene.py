@@ -1,4 +1,4 @@
-"""The viewer's scene without a browser or a server: what is recorded, placed, animated and drawn."""
+"""The viewer's scene without a browser or a server: what is recorded, placed, animated, drawn."""
 
 from __future__ import annotations
 
@@ -189,12 +189,16 @@ def test_polyline_and_point_cloud_carry_their_data():
 
 
 @pytest.mark.parametrize("call, needle", [
-    (lambda v: v.point_cloud("c", np.zeros((4, 2)), np.zeros((4, 3))), r"points must have shape \(N, 3\)"),
-    (lambda v: v.point_cloud("c", np.zeros((4, 3)), np.zeros((3, 3))), r"colors must have shape \(4, 3\)"),
-    (lambda v: v.point_cloud("c", np.zeros((2, 3)), [[0, 0, 0], [0, 1.5, 0]]), r"colors\[1\].*\[0, 1\]"),
+    (lambda v: v.point_cloud("c", np.zeros((4, 2)), np.zeros((4, 3))),
+     r"points must have shape \(N, 3\)"),
+    (lambda v: v.point_cloud("c", np.zeros((4, 3)), np.zeros((3, 3))),
+     r"colors must have shape \(4, 3\)"),
+    (lambda v: v.point_cloud("c", np.zeros((2, 3)), [[0, 0, 0], [0, 1.5, 0]]),
+     r"colors\[1\].*\[0, 1\]"),
     (lambda v: v.point_cloud("c", [[0, 0, np.nan]], [[0, 0, 0]]), r"points\[0\].*not finite"),
     (lambda v: v.point_cloud("c", np.zeros((1, 3)), np.zeros((1, 3)), size=-1), r"size = -1"),
-    (lambda v: v.point_cloud("bad name!", np.zeros((1, 3)), np.zeros((1, 3))), r"name = 'bad name!'"),
+    (lambda v: v.point_cloud("bad name!", np.zeros((1, 3)), np.zeros((1, 3))),
+     r"name = 'bad name!'"),
     (lambda v: v.polyline("l", [[0, 0, 0]]), r"N >= 2"),
     (lambda v: v.polyline("l", np.zeros((3, 3)), radius=0.01), r"2 distinct points"),
     (lambda v: v.polyline("l", np.eye(3), color=(2, 0, 0)), r"color = \(2, 0, 0\)"),
@@ -263,7 +267,7 @@ def test_compare_offsets_two_fins_and_labels_them(fin):
     image = labels[0]["object"]["images"][0]["url"]
     assert image.startswith("data:image/png;base64,")  # travels inside the scene
     # each fin's extent lies around its own base
-    assert v._extent["fin_2dof"][:, 1].min() > 0.6 > v._extent["fin_3dof"][:, 1].max()
+    assert v.extent("fin_2dof")[:, 1].min() > 0.6 > v.extent("fin_3dof")[:, 1].max()
 
 
 def test_sample_at(short_cpg):

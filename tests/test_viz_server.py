@@ -3,7 +3,6 @@ left behind; ``fin-kinematics view`` prints its URL, serves, and ends cleanly on
 
 from __future__ import annotations
 
-import os
 import signal
 import socket
 import subprocess

@@ -1,4 +1,4 @@
-"""``fin-kinematics animate --out FILE.html``: one self-contained page that plays the fin offline."""
+"""``fin-kinematics animate --out FILE.html``: one self-contained page playing the fin offline."""
 
 from __future__ import annotations
 

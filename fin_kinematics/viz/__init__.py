@@ -1,4 +1,4 @@
-"""See the fin move: meshcat scenes of the fin, live on 127.0.0.1 or as one self-contained HTML file.
+"""See the fin move: meshcat scenes of the fin, live on 127.0.0.1 or as one self-contained page.
 
 - :class:`Viewer`: show a state, play or animate a trajectory, draw polylines and point clouds,
   save a page or a picture (:mod:`.viewer`).

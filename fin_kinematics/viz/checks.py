@@ -13,7 +13,7 @@ _NAME = re.compile(r"^[A-Za-z0-9_\-]+(/[A-Za-z0-9_\-]+)*$")
 
 
 def check_name(name: object, what: str = "name") -> str:
-    """A scene path such as ``"fin"`` or ``"fin/tip_trace"``: letters, digits, ``_``, ``-``, ``/``."""
+    """A scene path such as ``"fin"`` or ``"fin/tip_trace"`` (letters, digits, ``_ - /``)."""
     if not isinstance(name, str) or not _NAME.match(name):
         raise FinValueError(f"{what} = {name!r} must be a scene path of letters, digits, '_' and "
                             f"'-', parts separated by '/' (e.g. 'fin/tip_trace')")

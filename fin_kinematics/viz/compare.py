@@ -57,9 +57,9 @@ def compare(viewer, fin: Fin, two_dof: Motion, three_dof: Motion, *, spacing: fl
             raise FinValueError(f"{name}: expected a Trajectory or a FinState, got "
                                 f"{type(motion).__name__}")
         drawings.append(d)
-    top = float(max(viewer._extent[d.name][:, 2].max() for d in drawings))
+    top = float(max(viewer.extent(d.name)[:, 2].max() for d in drawings))
     for d, text in zip(drawings, labels):
-        pts = viewer._extent[d.name]
+        pts = viewer.extent(d.name)
         centre = np.array([0.0, 0.5 * (pts[:, 1].min() + pts[:, 1].max()), top + 0.05])
         viewer.label(f"{d.name}_label", text, centre, height=0.04, direction=COMPARE_DIRECTION)
     return drawings[0], drawings[1]

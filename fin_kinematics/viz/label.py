@@ -24,7 +24,8 @@ class _TexturedRectangle(mg.Geometry):
 
     def __init__(self, corners: np.ndarray):
         super().__init__()
-        self.corners = np.asarray(corners, dtype=np.float32)  # bottom-left, -right, top-right, -left
+        # corners: bottom-left, bottom-right, top-right, top-left
+        self.corners = np.asarray(corners, dtype=np.float32)
 
     def lower(self, object_data):
         uv = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=np.float32)

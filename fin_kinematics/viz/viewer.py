@@ -30,7 +30,7 @@ from ..fin import Fin, load
 from ..state import FinState
 from ..trajectory import Trajectory
 from .animation import build_animation, keyframe_indices
-from .browser import screenshot
+from .browser import check_size, screenshot
 from .camera import DEFAULT_DIRECTION, Camera, frame
 from .checks import (check_name, check_points, check_positive, check_rgb, check_vector3,
                      translation)
@@ -82,6 +82,7 @@ class Viewer:
         self._extent: dict[str, np.ndarray] = {}  # what each drawn thing covers [m], scene frame
         self.camera: Camera | None = None
         self._camera_fixed = False
+        self._rate = 30.0  # keyframes per second of the animation
         top, bottom = (check_rgb("background top", background[0]),
                        check_rgb("background bottom", background[1]))
         self.vis["/Background"].set_property("top_color", top.tolist())
@@ -284,8 +285,13 @@ class Viewer:
         return points
 
     # -- camera ----------------------------------------------------------------------------------
-    def extent(self) -> np.ndarray:
-        """Points (N, 3) covering everything drawn (fins over their motion, lines, clouds) [m]."""
+    def extent(self, name: str | None = None) -> np.ndarray:
+        """Points (N, 3) covering everything drawn (fins over their motion, lines, clouds, labels)
+        in the scene frame [m]; or only what ``name`` covers."""
+        if name is not None:
+            if name not in self._extent:
+                raise FinValueError(f"name = {name!r} is not drawn; drawn: {sorted(self._extent)}")
+            return self._extent[name].copy()
         if not self._extent:
             raise FinValueError("the scene is empty: show a fin or draw something first")
         return np.vstack(list(self._extent.values()))
@@ -340,11 +346,13 @@ class Viewer:
         if isinstance(time, bool) or not isinstance(time, (int, float)) or not \
                 0 <= time <= 3600:
             raise FinValueError(f"time = {time!r} s must lie in [0, 3600] s")
-        page = self.html(controls=False, aspect=size[0] / size[1])
+        w, h = check_size(size)
+        page = self.html(controls=False, aspect=w / h)
         with tempfile.TemporaryDirectory(prefix="fin-page-") as tmp:
             html_path = Path(tmp) / "scene.html"
             html_path.write_text(page, encoding="utf-8")
-            return screenshot(html_path, path, size=size, virtual_time=int(round(time * 1000)) + 500)
+            return screenshot(html_path, path, size=(w, h),
+                              virtual_time=int(round(time * 1000)) + 500)
 
     def inline(self, height: int = 420):
         """The scene inside a notebook cell: an iframe holding the self-contained page (no
