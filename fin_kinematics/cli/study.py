@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 
@@ -15,33 +14,32 @@ def register(sub) -> None:
         "study", help="the §3 study for your own signal, f, amplitudes and k",
         description="Solve an input at one or more flap shares k (eq. 27; k = 1 is the 2-DoF "
                     "fin), measure each run (joint ranges against limits, tip-path shape, servo "
-                    "travel and speed) and compare every k with the first. Angles in degrees.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                    "travel and speed) and compare every k with the first. Angles in degrees.")
     src = p.add_argument_group("input")
     src.add_argument("--input", choices=("cpg", "natural"), default="cpg",
-                     help="the CPG (eqs. 19-20) or the natural manta motion (eqs. 28-29)")
+                     help="the CPG (eqs. 19-20, default) or the natural manta motion (eqs. 28-29)")
     src.add_argument("--signal", metavar="CSV",
                      help="a signal file instead: header t_s, alpha_deg, beta_deg "
                           "(or alpha_rad, beta_rad)")
-    src.add_argument("--f", type=float, default=0.15, metavar="HZ", help="CPG frequency")
+    src.add_argument("--f", type=float, default=0.15, metavar="HZ", help="CPG frequency (default 0.15)")
     src.add_argument("--alpha-max", type=float, default=60.0, metavar="DEG",
-                     help="CPG flap amplitude")
+                     help="CPG flap amplitude (default 60)")
     src.add_argument("--beta-max", type=float, default=25.0, metavar="DEG",
-                     help="CPG pitch amplitude")
+                     help="CPG pitch amplitude (default 25)")
     src.add_argument("--phase", type=float, default=0.0, metavar="S",
-                     help="natural motion's phase phi; t + phi must stay in [0, 6.6] s")
-    src.add_argument("--duration", type=float, default=6.6, metavar="S", help="run length")
-    src.add_argument("--rate", type=float, default=100.0, metavar="HZ", help="samples per second")
+                     help="natural motion's phase phi (default 0); t + phi must stay in [0, 6.6] s")
+    src.add_argument("--duration", type=float, default=6.6, metavar="S", help="run length (default 6.6)")
+    src.add_argument("--rate", type=float, default=100.0, metavar="HZ", help="samples per second (default 100)")
     src.add_argument("--alpha-scale", type=float, default=1.0,
-                     help="scale the flap alpha (§3.2 uses 0.72 for the 2-DoF fin)")
+                     metavar="S", help="scale the flap alpha (default 1; §3.2 uses 0.72 for the 2-DoF fin)")
     src.add_argument("--beta-scale", type=float, default=1.0,
-                     help="scale the pitch beta (§3.2 uses 0.7)")
+                     metavar="S", help="scale the pitch beta (default 1; §3.2 uses 0.7)")
     src.add_argument("--period", type=float, default=None, metavar="S",
                      help="the signal's period for per-cycle measures (CPG: 1/f; otherwise "
                           "the whole run counts as one cycle)")
     p.add_argument("--k", type=float, nargs="+", default=[1.0, 0.4], metavar="K",
                    help="flap shares on the spatial mechanism, in [0, 1]; the first is the "
-                        "baseline")
+                        "baseline (default: 1 0.4)")
     p.add_argument("--match-tip-swing", action="store_true",
                    help="also compare each k with the baseline at the baseline's tip swing")
     p.add_argument("--out", metavar="DIR",
