@@ -159,20 +159,25 @@ class LoopClosure:
             q[self._iq_spin] = 0.0
         t2, d3, d4 = guess
         jacobians = pin.computeJointJacobians
+        calc = cmodel.calc
+        jac = cmodel.jacobian
+        sqrt = math.sqrt
+        tol = self.tol
+        max_it = self.max_iterations
         r = r_prev = math.inf
-        base = (t2, d3, d4)  # the last accepted iterate
-        step = (0.0, 0.0, 0.0)
+        b2, b3, b4 = t2, d3, d4  # the last accepted iterate
+        s2 = s3 = s4 = 0.0  # its Newton step
         scale = 1.0
         it = 0
-        for _ in range(4 * self.max_iterations):
+        for _ in range(4 * max_it):
             q[i2] = t2
             q[i3] = d3
             q[i4] = d4
             jacobians(model, data, q)
-            cmodel.calc(model, data, cdata)
+            calc(model, data, cdata)
             ex, ey, ez = cdata.constraint_position_error.tolist()
-            r = math.sqrt(ex * ex + ey * ey + ez * ez)
-            if r <= self.tol:
+            r = sqrt(ex * ex + ey * ey + ez * ez)
+            if r <= tol:
                 if self.connector_length + d3 <= 0.0 or self.rear_length + d4 <= 0.0:
                     raise ClosureError(
                         f"closure converged off the assembly branch (dz_3 = {d3:.6g} m, "
@@ -180,19 +185,22 @@ class LoopClosure:
                         f"theta_5 = {theta_5:.6g} rad", residual=r, iterations=it)
                 return ClosureSolution(t2, d3, d4, r, it)
             if not r < r_prev:
-                # damped Newton: the full step did not reduce |Phi|, so halve it from `base`
+                # damped Newton: the full step did not reduce |Phi|, so halve it from the last
+                # accepted iterate
                 scale *= 0.5
                 if scale < 1e-6:
                     break
-                t2 = base[0] + scale * step[0]
-                d3 = base[1] + scale * step[1]
-                d4 = base[2] + scale * step[2]
+                t2 = b2 + scale * s2
+                d3 = b3 + scale * s3
+                d4 = b4 + scale * s4
                 continue
-            if it == self.max_iterations:
+            if it == max_it:
                 break
             it += 1
-            r_prev, base, scale = r, (t2, d3, d4), 1.0
-            j0, j1, j2 = cmodel.jacobian(model, data, cdata).tolist()
+            r_prev = r
+            b2, b3, b4 = t2, d3, d4
+            scale = 1.0
+            j0, j1, j2 = jac(model, data, cdata).tolist()
             a, b, c = j0[c2], j0[c3], j0[c4]
             d, e, f = j1[c2], j1[c3], j1[c4]
             g, h, k = j2[c2], j2[c3], j2[c4]
@@ -202,12 +210,12 @@ class LoopClosure:
             if det == 0.0 or not math.isfinite(det):
                 break
             inv = -1.0 / det
-            step = ((A * ex + (c * h - b * k) * ey + (b * f - c * e) * ez) * inv,
-                    (B * ex + (a * k - c * g) * ey + (c * d - a * f) * ez) * inv,
-                    (C * ex + (b * g - a * h) * ey + (a * e - b * d) * ez) * inv)
-            t2 += step[0]
-            d3 += step[1]
-            d4 += step[2]
+            s2 = (A * ex + (c * h - b * k) * ey + (b * f - c * e) * ez) * inv
+            s3 = (B * ex + (a * k - c * g) * ey + (c * d - a * f) * ez) * inv
+            s4 = (C * ex + (b * g - a * h) * ey + (a * e - b * d) * ez) * inv
+            t2 += s2
+            d3 += s3
+            d4 += s4
         raise ClosureError(
             f"loop closure did not converge for theta_1 = {theta_1:.6g} rad, theta_5 = "
             f"{theta_5:.6g} rad: residual {r:.3g} m after {it} iterations (tol {self.tol:g} m)",
