@@ -245,12 +245,13 @@ class BatchClosure:
         return np.stack([self._column(iv, pn, fn, Rm, pm, fm) for iv in range(self.nv)], axis=2)
 
     # -- Newton-Raphson (eq. 16) -----------------------------------------------------------------
-    def solve(self, theta_1, theta_5, guess=None) -> BatchSolution:
+    def solve(self, theta_1, theta_5, guess=None, block: int = 8192) -> BatchSolution:
         """Close the loop for arrays of servo angles [rad] (same shape), cold or from ``guess``.
 
         ``guess``: (theta_2, dz_3, dz_4) arrays broadcastable to the servo arrays, default the rest
         pose (a cold solve, as :meth:`LoopClosure.solve`). Non-converged points are NaN with
-        ``converged`` False; nothing is raised.
+        ``converged`` False; nothing is raised. Each pass runs over the unfinished points in
+        blocks of ``block`` (the per-point iterates do not depend on it).
         """
         t1 = np.asarray(theta_1, dtype=float)
         shape = t1.shape
@@ -262,7 +263,6 @@ class BatchClosure:
             for i in range(3):
                 x[:, i] = np.broadcast_to(np.asarray(guess[i], dtype=float), shape).ravel()
         q = self.loop_q(t1, t5, 0.0, 0.0, 0.0)
-        i2, i3, i4 = self.iq_pas
         base = x.copy()
         step = np.zeros((n, 3))
         scale = np.ones(n)
@@ -271,55 +271,62 @@ class BatchClosure:
         its = np.zeros(n, dtype=int)
         done = np.zeros(n, dtype=bool)
         ok = np.zeros(n, dtype=bool)
-        active = np.arange(n)
         lc = self.closure
         for _ in range(4 * self.max_iterations):
+            active = np.flatnonzero(~done)
             if active.size == 0:
                 break
-            qa = q[active]
-            xa = x[active]
-            qa[:, i2], qa[:, i3], qa[:, i4] = xa[:, 0], xa[:, 1], xa[:, 2]
-            _, pn, fn, Rm, pm, fm = self._kinematics(qa)
-            phi = self._phi(Rm, pn, pm)
-            r = np.sqrt(np.einsum("ni,ni->n", phi, phi))
-            res[active] = r
-            conv = r <= self.tol
-            if conv.any():
-                idx = active[conv]
-                done[idx] = True
-                ok[idx] = (lc.connector_length + x[idx, 1] > 0.0) & (lc.rear_length + x[idx, 2] > 0.0)
-            # damped Newton: a step that did not reduce |Phi| is halved from the last iterate
-            worse = ~conv & ~(r < r_prev[active])
-            if worse.any():
-                idx = active[worse]
-                scale[idx] *= 0.5
-                give_up = scale[idx] < 1e-6
-                done[idx[give_up]] = True
-                idx = idx[~give_up]
-                x[idx] = base[idx] + scale[idx, None] * step[idx]
-            better = ~conv & ~worse
-            if better.any():
-                idx = active[better]
-                at_max = its[idx] == self.max_iterations
-                done[idx[at_max]] = True
-                keep = ~at_max
-                idx = idx[keep]
-                sel = np.flatnonzero(better)[keep]
-                its[idx] += 1
-                r_prev[idx] = r[sel]
-                base[idx] = x[idx]
-                scale[idx] = 1.0
-                cols = [self._column(iv, pn, fn, Rm, pm, fm)[sel] for iv in self.iv_pas]
-                st, singular = _solve3(cols, -phi[sel])
-                done[idx[singular]] = True
-                good = ~singular
-                idx = idx[good]
-                step[idx] = st[good]
-                x[idx] = x[idx] + st[good]
-            active = np.flatnonzero(~done)
+            # one pass for every unfinished point, in blocks that keep the stacks in cache
+            for start in range(0, active.size, block):
+                self._pass(active[start:start + block], q, x, base, step, scale, r_prev, res,
+                           its, done, ok, lc)
         theta_2, dz_3, dz_4 = (np.where(ok, x[:, i], np.nan).reshape(shape) for i in range(3))
         return BatchSolution(theta_2, dz_3, dz_4, res.reshape(shape), its.reshape(shape),
                              ok.reshape(shape))
+
+    def _pass(self, active, q, x, base, step, scale, r_prev, res, its, done, ok, lc) -> None:
+        """One Newton pass (evaluate, accept or damp, step) for the points ``active``."""
+        i2, i3, i4 = self.iq_pas
+        qa = q[active]
+        xa = x[active]
+        qa[:, i2], qa[:, i3], qa[:, i4] = xa[:, 0], xa[:, 1], xa[:, 2]
+        _, pn, fn, Rm, pm, fm = self._kinematics(qa)
+        phi = self._phi(Rm, pn, pm)
+        r = np.sqrt(np.einsum("ni,ni->n", phi, phi))
+        res[active] = r
+        conv = r <= self.tol
+        if conv.any():
+            idx = active[conv]
+            done[idx] = True
+            ok[idx] = (lc.connector_length + x[idx, 1] > 0.0) & (lc.rear_length + x[idx, 2] > 0.0)
+        # damped Newton: a step that did not reduce |Phi| is halved from the last iterate
+        worse = ~conv & ~(r < r_prev[active])
+        if worse.any():
+            idx = active[worse]
+            scale[idx] *= 0.5
+            give_up = scale[idx] < 1e-6
+            done[idx[give_up]] = True
+            idx = idx[~give_up]
+            x[idx] = base[idx] + scale[idx, None] * step[idx]
+        better = ~conv & ~worse
+        if better.any():
+            idx = active[better]
+            at_max = its[idx] == self.max_iterations
+            done[idx[at_max]] = True
+            keep = ~at_max
+            idx = idx[keep]
+            sel = np.flatnonzero(better)[keep]
+            its[idx] += 1
+            r_prev[idx] = r[sel]
+            base[idx] = x[idx]
+            scale[idx] = 1.0
+            cols = [self._column(iv, pn, fn, Rm, pm, fm)[sel] for iv in self.iv_pas]
+            st, singular = _solve3(cols, -phi[sel])
+            done[idx[singular]] = True
+            good = ~singular
+            idx = idx[good]
+            step[idx] = st[good]
+            x[idx] = x[idx] + st[good]
 
 
 def _times(R: np.ndarray, M: np.ndarray) -> np.ndarray:

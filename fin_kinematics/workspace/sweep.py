@@ -110,32 +110,17 @@ class FinBatch:
 
     def evaluate(self, theta_1, theta_5, psi, guess=None, progress: Progress | None = None,
                  label: str = "", chunk: int | None = None) -> dict[str, np.ndarray]:
-        """Every per-point quantity for arrays of servo angles and bends [rad] (flattened),
-        computed in chunks of :data:`CHUNK` points; ``guess``: (theta_2, dz_3, dz_4) arrays."""
+        """Every per-point quantity for arrays of servo angles and bends [rad] (flattened).
+
+        The loop is closed for every closable point at once (:meth:`BatchClosure.solve`, cold or
+        from ``guess`` = (theta_2, dz_3, dz_4) arrays); tilt, tip and margins follow in chunks of
+        :data:`CHUNK` points.
+        """
+        fin, bc = self.fin, self.closure
         t1, t5, psi = (np.asarray(a, dtype=float).ravel() for a in
                        np.broadcast_arrays(theta_1, theta_5, psi))
-        if guess is not None:
-            guess = tuple(np.broadcast_to(np.asarray(g, dtype=float), t1.shape).ravel()
-                          for g in guess)
         n = t1.size
         chunk = chunk or CHUNK
-        parts = []
-        for a in range(0, max(n, 1), chunk):
-            b = min(n, a + chunk)
-            g = None if guess is None else tuple(x[a:b] for x in guess)
-            parts.append(self._evaluate(t1[a:b], t5[a:b], psi[a:b], g))
-            if progress:
-                progress(b, n, label)
-        if len(parts) == 1:
-            return parts[0]
-        out = {key: np.concatenate([p[key] for p in parts]) for key in parts[0] if key != "margins"}
-        out["margins"] = {name: np.concatenate([p["margins"][name] for p in parts])
-                          for name in LIMIT_NAMES}
-        return out
-
-    def _evaluate(self, t1, t5, psi, guess) -> dict[str, np.ndarray]:
-        fin, bc = self.fin, self.closure
-        n = t1.size
         closable = np.abs(t5 - t1) < 0.5 * math.pi  # where Fin.solve does not refuse
         nan = np.full(n, np.nan)
         out = {"theta_1": t1, "theta_5": t5, "psi": psi, "theta_2": nan.copy(),
@@ -145,27 +130,35 @@ class FinBatch:
                "closed": np.zeros(n, dtype=bool), "tip": np.full((n, 3), np.nan)}
         idx = np.flatnonzero(closable)
         if idx.size:
-            g = None if guess is None else tuple(x[idx] for x in guess)
+            g = None if guess is None else tuple(
+                np.broadcast_to(np.asarray(x, dtype=float), t1.shape).ravel()[idx] for x in guess)
             sol = bc.solve(t1[idx], t5[idx], g)
             out["residual"][idx] = sol.residual
             out["iterations"][idx] = sol.iterations
-            ok = sol.converged
-            j = idx[ok]
+            j = idx[sol.converged]
             out["closed"][j] = True
-            out["theta_2"][j], out["dz_3"][j], out["dz_4"][j] = (sol.theta_2[ok], sol.dz_3[ok],
-                                                                 sol.dz_4[ok])
-            if j.size:
+            out["theta_2"][j] = sol.theta_2[sol.converged]
+            out["dz_3"][j] = sol.dz_3[sol.converged]
+            out["dz_4"][j] = sol.dz_4[sol.converged]
+            if progress:
+                progress(0, n, label + " (loop closed)")
+            for a in range(0, j.size, chunk):
+                jj = j[a:a + chunk]
                 # ball frames with the spin at 0, as Fin.solve reads them from the closure's data
-                q = bc.loop_q(t1[j], t5[j], out["theta_2"][j], out["dz_3"][j], out["dz_4"][j])
+                q = bc.loop_q(t1[jj], t5[jj], out["theta_2"][jj], out["dz_3"][jj],
+                              out["dz_4"][jj])
                 Rn, Rm, s = bc.ball_frames(q)
                 free, spin, locked = ball_tilt(Rn[:, :, 2], Rm[:, :, 2], s)
-                out["ball_tilt"][j], out["spin"][j], out["ball_tilt_locked"][j] = free, spin, locked
-                qf = self.full_q(t1[j], t5[j], psi[j], out["theta_2"][j], out["dz_3"][j],
-                                 out["dz_4"][j], spin)
-                out["tip"][j] = self.tip_chain.position(qf)
+                out["ball_tilt"][jj], out["spin"][jj], out["ball_tilt_locked"][jj] = (free, spin,
+                                                                                      locked)
+                qf = self.full_q(t1[jj], t5[jj], psi[jj], out["theta_2"][jj], out["dz_3"][jj],
+                                 out["dz_4"][jj], spin)
+                out["tip"][jj] = self.tip_chain.position(qf)
         values = {"theta_1": t1, "theta_5": t5, "psi": psi, "dz_3": out["dz_3"],
                   "dz_4": out["dz_4"], "ball_tilt": out["ball_tilt"]}
         out["margins"] = {name: margin(fin.limits[name], values[name]) for name in LIMIT_NAMES}
+        if progress:
+            progress(n, n, label)
         return out
 
 
