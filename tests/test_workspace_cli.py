@@ -75,7 +75,10 @@ def test_progress_goes_to_stderr(quick):
                                           (("--servo-points", "5"), "--servo-points"),
                                           (("L1:=-1",), "L1"),
                                           (("L1=3",), "NAME:=VALUE")])
-def test_bad_arguments_fail_in_one_line(tmp_path, args, needle):
-    r = run(*args, "--out", str(tmp_path))
-    assert r.returncode == 2
-    assert needle in r.stderr and len(r.stderr.strip().splitlines()) == 1
+def test_bad_arguments_fail_in_one_line(tmp_path, capsys, args, needle):
+    from fin_kinematics.cli import main
+
+    assert main(["workspace", *args, "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and len(err.strip().splitlines()) == 1
+    assert not any(tmp_path.iterdir())  # refused before anything is written

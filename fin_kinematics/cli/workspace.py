@@ -200,7 +200,7 @@ def _run(args: argparse.Namespace) -> int:
         defaults = default_parameters()
         base = {n: float(xargs.get(n, defaults[n])) for n in ("l0", "L1", "L5")}
         fixed = {kk: v for kk, v in xargs.items() if kk not in base}
-        count = 3 if quick else 7
+        count = 2 if quick else 7
         sweeps = {}
         for name in ("l0", "L1", "L5"):
             values = base[name] * np.linspace(1 - args.design_span, 1 + args.design_span, count)
