@@ -3,6 +3,7 @@ bad arguments exit 2 with one line."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
@@ -86,3 +87,14 @@ def test_bad_arguments_exit_2_with_one_line(args, needle, tmp_path):
     assert len(lines) == 1 and needle in lines[0], out.stderr
     assert "Traceback" not in out.stderr
     assert not (tmp_path / "x.html").exists() and not (tmp_path / "x.png").exists()
+
+
+def test_snapshot_without_chromium_says_how_to_get_it(tmp_path):
+    env = {**os.environ, "FIN_CHROMIUM": str(tmp_path / "no-such-browser")}
+    out = subprocess.run([sys.executable, "-m", "fin_kinematics", "snapshot", "--alpha", "10",
+                          "--beta", "5", "--out", str(tmp_path / "x.png")], capture_output=True,
+                         text=True, timeout=180, env=env)
+    assert out.returncode == 2
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Chromium was not found" in lines[0] and "apt-get" in lines[0]
+    assert not (tmp_path / "x.png").exists()
