@@ -315,3 +315,23 @@ def test_inline_embeds_the_whole_page(fin):
     assert html.unescape(m.group(1)) == v.html()
     with pytest.raises(fk.FinValueError, match="height = 5"):
         v.inline(height=5)
+
+
+def test_between_keyframes_the_browser_keeps_the_ball_joint_within_a_tenth_of_a_mm(fin, offsets):
+    """three.js interpolates each mesh between keyframes (position linearly, orientation by slerp):
+    at the default 30 keyframes per second the loop stays closed to well under 0.1 mm."""
+    from meshcat import transformations as tf
+
+    def halfway(a, b):
+        q = tf.quaternion_slerp(tf.quaternion_from_matrix(a), tf.quaternion_from_matrix(b), 0.5)
+        T = tf.quaternion_matrix(q)
+        T[:3, 3] = 0.5 * (a[:3, 3] + b[:3, 3])
+        return T
+
+    v = Viewer()
+    v.animate(scenario(1).solve(fin), fin=fin)
+    frames = animation_keyframes(v.recorder.decoded())
+    con, rear = frames["/meshcat/fin/connector_0"], frames["/meshcat/fin/rear_link_0"]
+    gaps = [ball_gap(halfway(con[i][1], con[i + 1][1]), halfway(rear[i][1], rear[i + 1][1]),
+                     offsets) for i in range(len(con) - 1)]
+    assert 0 < max(gaps) < 1e-4
