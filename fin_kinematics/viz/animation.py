@@ -2,8 +2,9 @@
 
 The keyframes are the trajectory's own samples (each solved by Newton on the loop closure), picked
 at most ``rate`` per second; nothing is re-interpolated in Python. Between keyframes the browser
-interpolates each mesh's placement (position linearly, orientation by slerp). Key times are in
-seconds from the trajectory's start (the clip's ``fps`` is 1).
+interpolates each mesh's placement (position linearly, orientation by slerp), which opens the ball
+joint slightly: under 0.1 mm for the paper's scenarios at 30 keyframes per second (tested). Key
+times are in seconds from the trajectory's start (the clip's ``fps`` is 1).
 """
 
 from __future__ import annotations
