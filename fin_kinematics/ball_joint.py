@@ -7,14 +7,17 @@ rear link may spin freely about its own axis :math:`s` (joint IV is cylindrical)
 polar angles about :math:`s`:
 
 .. math::  \\tau_{free} = |\\arccos(u \\cdot s) - \\arccos(b \\cdot s)|
+
+Computed on Python floats: this runs once per solved state, where numpy's per-call cost on
+3-vectors would dominate.
 """
 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import NamedTuple, Sequence
 
-import numpy as np
+Vector = Sequence[float]
 
 
 class Tilt(NamedTuple):
@@ -23,24 +26,35 @@ class Tilt(NamedTuple):
     tilt_locked: float  # [rad], with the spin held where it is
 
 
-def _angle(a: np.ndarray, b: np.ndarray) -> float:
+def _cross(a: Vector, b: Vector) -> tuple[float, float, float]:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot(a: Vector, b: Vector) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _angle(a: Vector, b: Vector) -> float:
     # atan2 of |a x b| and a.b keeps full precision near 0 and pi
-    return math.atan2(float(np.linalg.norm(np.cross(a, b))), float(a @ b))
+    return math.atan2(math.sqrt(_dot(c := _cross(a, b), c)), _dot(a, b))
 
 
-def ball_tilt(u: np.ndarray, b: np.ndarray, s: np.ndarray | None) -> Tilt:
+def ball_tilt(u: Vector, b: Vector, s: Vector | None) -> Tilt:
     """Tilt of the stud ``u`` against its rest direction ``b``, relieved by a spin about ``s``.
 
-    All three are unit vectors in one frame; ``s`` is None when the rear link cannot spin.
+    All three are unit 3-vectors in one frame; ``s`` is None when the rear link cannot spin.
     """
+    u, b = tuple(map(float, u)), tuple(map(float, b))
     locked = _angle(u, b)
     if s is None:
         return Tilt(locked, 0.0, locked)
-    pu = u - (u @ s) * s
-    pb = b - (b @ s) * s
-    if np.linalg.norm(pu) < 1e-12 or np.linalg.norm(pb) < 1e-12:
+    s = tuple(map(float, s))
+    us, bs = _dot(u, s), _dot(b, s)
+    pu = (u[0] - us * s[0], u[1] - us * s[1], u[2] - us * s[2])
+    pb = (b[0] - bs * s[0], b[1] - bs * s[1], b[2] - bs * s[2])
+    if _dot(pu, pu) < 1e-24 or _dot(pb, pb) < 1e-24:
         spin = 0.0  # one of them lies along the spin axis: spinning changes nothing
     else:
-        spin = math.atan2(float(s @ np.cross(pb, pu)), float(pb @ pu))
+        spin = math.atan2(_dot(s, _cross(pb, pu)), _dot(pb, pu))
     free = abs(_angle(u, s) - _angle(b, s))
     return Tilt(free, spin, locked)

@@ -142,9 +142,9 @@ class Fin:
         sol = self.closure.solve(theta_1, theta_5, guess)
         # the closure's data holds the converged loop with the spin at 0: read the ball's frames
         cdata, ldata = self.closure.constraint_data, self.closure.data
-        u = cdata.oMc2.rotation[:, 2]
-        b = cdata.oMc1.rotation[:, 2]
-        s = ldata.J[3:6, self._spin_iv].copy() if self._spin_iv is not None else None
+        u = cdata.oMc2.rotation[:, 2].tolist()
+        b = cdata.oMc1.rotation[:, 2].tolist()
+        s = ldata.J[3:6, self._spin_iv].tolist() if self._spin_iv is not None else None
         tilt = ball_tilt(u, b, s)
 
         q = self.configuration(theta_1, theta_5, psi, sol.theta_2, sol.dz_3, sol.dz_4, tilt.spin)
