@@ -215,6 +215,10 @@ def table(r: dict) -> str:
     def ok(value, target, less=True):
         return "yes" if (value <= target if less else value >= target) else "NO"
 
+    def met_each(tag):
+        return " / ".join("yes" if r[f"ratio{tag}_{k}"] >= TARGETS["ratio"] else "no"
+                          for k in ("warm", "predictor", "cold", "sweep"))
+
     T = TARGETS
     m = r["machine"]
     n = r["samples"]
@@ -246,12 +250,10 @@ def table(r: dict) -> str:
         f"{r['lsqB_cold_us']:.0f} µs | – | – |",
         f"| speed-up over A: warm / predictor / cold / sweep per point | "
         f"{r['ratioA_warm']:.0f}× / {r['ratioA_predictor']:.0f}× / {r['ratioA_cold']:.0f}× / "
-        f"{r['ratioA_sweep']:.0f}× | ≥ {T['ratio']:.0f}× | "
-        f"{ok(min(r['ratioA_warm'], r['ratioA_cold']), T['ratio'], less=False)} |",
+        f"{r['ratioA_sweep']:.0f}× | ≥ {T['ratio']:.0f}× | {met_each('A')} |",
         f"| speed-up over B: warm / predictor / cold / sweep per point | "
         f"{r['ratioB_warm']:.0f}× / {r['ratioB_predictor']:.0f}× / {r['ratioB_cold']:.0f}× / "
-        f"{r['ratioB_sweep']:.0f}× | ≥ {T['ratio']:.0f}× | "
-        f"{ok(min(r['ratioB_warm'], r['ratioB_cold']), T['ratio'], less=False)} |",
+        f"{r['ratioB_sweep']:.0f}× | ≥ {T['ratio']:.0f}× | {met_each('B')} |",
         f"| largest residual of every solve above (ours and the baselines') | "
         f"{max(v for k, v in r.items() if k.endswith('residual_m')):.1e} m | ≤ 1e-12 m | "
         f"{'yes' if r['accurate'] else 'NO'} |",
