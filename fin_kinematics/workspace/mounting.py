@@ -321,6 +321,7 @@ def mounting_study(fin: Fin, *, design_args: dict | None = None, any_axis: bool 
             m = mount(fin, az, el, spin, sf=sf, working=working)
             reach = refine_reach(fin, az, el, spin, sf)
             row[f"tilt_reach_{spin}_deg"] = reach * DEG
+            row[f"tilt_reach_{spin}_is_scan_end"] = bool(reach >= sf.beta.max() - 1e-12)
             row[f"worst_tilt_{spin}_deg"] = m.worst * DEG
             row[f"beta_max_{spin}_deg"] = min(working, reach) * DEG
             row[f"bound_by_{spin}"] = "ball_tilt" if reach < working else working_limit
