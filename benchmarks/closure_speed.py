@@ -243,8 +243,8 @@ def table(r: dict) -> str:
         f"| … its closure alone ({r['sweep_closed']} closable points, batched Newton) | "
         f"{r['sweep_closure_only_s']:.3f} s = {r['sweep_per_point_us']:.2f} µs per point | – | – |",
         f"| baseline A: `least_squares` (lm) on the Pinocchio residual, finite-difference "
-        f"Jacobian: warm / predictor / cold | {r['lsqA_warm_us']:.0f} / {r['lsqA_predictor_us']:.0f}"
-        f" / {r['lsqA_cold_us']:.0f} µs | – | – |",
+        f"Jacobian: warm / predictor / cold | {r['lsqA_warm_us']:.0f} / "
+        f"{r['lsqA_predictor_us']:.0f} / {r['lsqA_cold_us']:.0f} µs | – | – |",
         f"| baseline B: `least_squares` (lm) on the Pinocchio residual and Jacobian: warm / "
         f"predictor / cold | {r['lsqB_warm_us']:.0f} / {r['lsqB_predictor_us']:.0f} / "
         f"{r['lsqB_cold_us']:.0f} µs | – | – |",

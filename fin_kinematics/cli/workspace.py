@@ -178,7 +178,8 @@ def _run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     study = mounting_study(fin, design_args=xargs, any_axis=not quick, progress=prog)
     timings["mounting_s"] = time.perf_counter() - t0
-    summary["ball_joint"] = {key: v for key, v in study.items() if key not in ("curves", "beta_deg")}
+    summary["ball_joint"] = {key: v for key, v in study.items()
+                             if key not in ("curves", "beta_deg")}
     tilt = regions[1.0].sweep
     ok = tilt.closed
     summary["ball_joint"]["default_mounting_tilt_over_task_grid_deg"] = {

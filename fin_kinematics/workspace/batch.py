@@ -10,8 +10,8 @@ it. From the two chains that meet at the ball joint follow
 
 and its Jacobian column for each joint k of either chain,
 
-.. math::  \\partial\\Phi/\\partial q_k = R_m^T\\,(v_{n,k} - v_{m,k} - \\omega_{m,k}\\times(r_n - r_m))
-           \\qquad \\text{(eq. 11)}
+.. math::  \\partial\\Phi/\\partial q_k
+           = R_m^T\\,(v_{n,k} - v_{m,k} - \\omega_{m,k}\\times(r_n - r_m))        \\text{(eq. 11)}
 
 (:math:`v_{\\cdot,k}`: the linear velocity the joint gives the ball centre, :math:`\\omega_{m,k}`:
 the angular velocity it gives frame m), the same quantities as Pinocchio's

@@ -146,8 +146,9 @@ class Mounting:
     """One stud mounting and what it gives (angles and betas in rad).
 
     ``reach``: the ball joint's own pitch reach (tilt <= max for |beta| <= reach; the scan's end,
-    80 deg by default, when never exceeded); ``worst``: the largest tilt over |beta| <= ``working``, the
-    pitch range the other limits allow; ``beta_max``: min(working, reach), the reachable pitch.
+    80 deg by default, when never exceeded); ``worst``: the largest tilt over |beta| <=
+    ``working``, the pitch range the other limits allow; ``beta_max``: min(working, reach), the
+    reachable pitch.
     """
 
     name: str

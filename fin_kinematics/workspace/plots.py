@@ -75,7 +75,8 @@ def _legend_below(ax, handles, ncol=3):
 
 
 def plot_servo_map(sweep: Sweep, ax=None):
-    """theta_1 x theta_5 [deg] of a servo sweep (Psi scalar): feasible, or the first broken limit."""
+    """theta_1 x theta_5 [deg] of a servo sweep (Psi scalar): feasible, or the first broken
+    limit."""
     fig, ax = _axes(ax)
     x, y = sweep.axes["theta_1"] * DEG, sweep.axes["theta_5"] * DEG
     h = _category_image(ax, x, y, sweep.failing,
@@ -111,7 +112,8 @@ def plot_task_map(region, ax=None):
     h.append(Line2D([], [], color="k", lw=0.8, label="β_max(α), β_min(α)"))
     s = region.summary()
     if s["beta_max_at_alpha_0_deg"] is not None:
-        ax.annotate(f"β_max(0) = {s['beta_max_at_alpha_0_deg']:.2f}° ({s['beta_max_limit_at_alpha_0']})",
+        text = f"β_max(0) = {s['beta_max_at_alpha_0_deg']:.2f}° ({s['beta_max_limit_at_alpha_0']})"
+        ax.annotate(text,
                     (0, s["beta_max_at_alpha_0_deg"]), xytext=(0, 8), textcoords="offset points",
                     ha="center", fontsize=8)
     ax.set_xlabel("flap α [deg]")
