@@ -10,7 +10,6 @@ and the passive joints' rates from the constraint Jacobian:
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +21,7 @@ from .fin import Fin
 from .inputs import Motion
 from .limits import LIMIT_NAMES, Limits
 from .state import FinState
+from .tables import write_columns
 
 #: Per-sample arrays of a Trajectory, with their SI unit.
 FIELDS = {"t": "s", "alpha": "rad", "beta": "rad", "theta_1": "rad", "theta_5": "rad",
@@ -115,14 +115,7 @@ class Trajectory:
 
     def to_csv(self, path: str | Path) -> Path:
         """Write :meth:`columns` as CSV (one row per sample); returns the path."""
-        path = Path(path)
-        cols = self.columns()
-        with path.open("w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(cols)
-            for row in zip(*cols.values()):
-                w.writerow([f"{v:.9g}" for v in row])
-        return path
+        return write_columns(path, self.columns())
 
 
 def passive_rates(fin: Fin, state: FinState, theta_1_rate: float, theta_5_rate: float

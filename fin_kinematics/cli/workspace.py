@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FinValueError
+from ..tables import write_columns, write_rows
 
 DEG = 180.0 / math.pi
 
@@ -262,29 +263,21 @@ def _cloud_report(c) -> dict:
 
 def _boundary_csv(region, path: Path) -> Path:
     b = region.boundary
-    with path.open("w") as fh:
-        fh.write("alpha_deg,beta_deg,binding_limit\n")
-        for a, bb, lim in zip(b.alpha * DEG, b.beta * DEG, b.limit):
-            fh.write(f"{a:.9g},{bb:.9g},{lim}\n")
-    return path
+    return write_columns(path, {"alpha_deg": b.alpha * DEG, "beta_deg": b.beta * DEG,
+                                "binding_limit": b.limit})
 
 
 def _beta_max_csv(region, path: Path) -> Path:
-    with path.open("w") as fh:
-        fh.write("alpha_deg,beta_max_deg,beta_max_limit,beta_min_deg,beta_min_limit\n")
-        for r in region.ranges:
-            fh.write(f"{r.alpha * DEG:.9g},{r.beta_max * DEG:.9g},{r.limit_max},"
-                     f"{r.beta_min * DEG:.9g},{r.limit_min}\n")
-    return path
+    return write_rows(path, ("alpha_deg", "beta_max_deg", "beta_max_limit", "beta_min_deg",
+                             "beta_min_limit"),
+                      ((r.alpha * DEG, r.beta_max * DEG, r.limit_max, r.beta_min * DEG,
+                        r.limit_min) for r in region.ranges))
 
 
 def _cloud_csv(clouds, path: Path) -> Path:
-    with path.open("w") as fh:
-        fh.write("cloud,theta_1_deg,psi_deg,tip_x_mm,tip_y_mm,tip_z_mm\n")
-        for c in clouds:
-            for t1, ps, p in zip(c.theta_1 * DEG, c.psi * DEG, c.points * 1e3):
-                fh.write(f"{c.name},{t1:.9g},{ps:.9g},{p[0]:.9g},{p[1]:.9g},{p[2]:.9g}\n")
-    return path
+    return write_rows(path, ("cloud", "theta_1_deg", "psi_deg", "tip_x_mm", "tip_y_mm", "tip_z_mm"),
+                      ((c.name, t1, ps, *p) for c in clouds
+                       for t1, ps, p in zip(c.theta_1 * DEG, c.psi * DEG, c.points * 1e3)))
 
 
 def _show(fin, clouds, out, live, port, written) -> None:

@@ -12,7 +12,6 @@ the default L2 (then l0 < L2 leaves dz_3 < 0 at rest and nothing is reachable).
 
 from __future__ import annotations
 
-import csv
 import itertools
 import math
 import numbers
@@ -23,6 +22,7 @@ import numpy as np
 
 from ..description.parameters import default_parameters
 from ..errors import FinValueError
+from ..tables import write_rows
 from .region import alpha_range, beta_range
 from .sweep import Progress, task_sweep
 
@@ -102,15 +102,8 @@ class DesignSweep:
         return [d.row() for d in self.designs]
 
     def to_csv(self, path: str | Path) -> Path:
-        path = Path(path)
         rows = self.rows()
-        with path.open("w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-            w.writeheader()
-            for r in rows:
-                w.writerow({key: (f"{v:.9g}" if isinstance(v, float) else v)
-                            for key, v in r.items()})
-        return path
+        return write_rows(path, list(rows[0]), (r.values() for r in rows))
 
 
 def evaluate_design(k: float = 1.0, n_alpha: int = 61, n_beta: int = 41, **args) -> Design:

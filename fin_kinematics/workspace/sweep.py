@@ -18,7 +18,6 @@ first broken limit in :data:`~fin_kinematics.limits.LIMIT_NAMES` order, the limi
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +28,7 @@ import numpy as np
 from ..errors import FinValueError
 from ..fin import Fin
 from ..limits import LIMIT_NAMES, TOLERANCE, Limits
+from ..tables import write_columns
 from .batch import BatchClosure, Chain, ball_tilt
 
 #: A progress callback: ``progress(done, total, label)``.
@@ -300,16 +300,7 @@ class Sweep:
 
     def to_csv(self, path: str | Path) -> Path:
         """Write :meth:`columns`, one row per point (all points; NaN written as ``nan``)."""
-        path = Path(path)
-        cols = self.columns()
-        with path.open("w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(cols)
-            for row in zip(*cols.values()):
-                w.writerow([v if isinstance(v, str) else
-                            (str(v) if isinstance(v, (int, np.integer)) else f"{v:.9g}")
-                            for v in row])
-        return path
+        return write_columns(path, self.columns())
 
     def point(self, index) -> dict[str, float]:
         """One point's values (SI) as a dict, e.g. ``sweep.point((10, 20))``."""
