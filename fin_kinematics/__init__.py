@@ -3,15 +3,19 @@
 from .closure import ClosureSolution, LoopClosure
 from .errors import ClosureError, DescriptionError, FinError, FinValueError, LimitError
 from .fin import Fin, load
+from .inputs import Motion, cpg, natural, signal
 from .inverse import ServoAngles, servo_angles
 from .limits import Limit, LimitCheck, Limits
 from .paths import MESH_DIR, URDF_PATH, XACRO_PATH
+from .scenarios import SCENARIOS, Scenario, scenario
 from .state import FinState
+from .trajectory import Trajectory, solve_trajectory
 
 __version__ = "0.1.0"
 
 __all__ = [
     "ClosureError", "ClosureSolution", "DescriptionError", "Fin", "FinError", "FinState",
     "FinValueError", "Limit", "LimitCheck", "LimitError", "Limits", "LoopClosure", "MESH_DIR",
-    "ServoAngles", "URDF_PATH", "XACRO_PATH", "load", "servo_angles",
+    "Motion", "SCENARIOS", "Scenario", "ServoAngles", "Trajectory", "URDF_PATH", "XACRO_PATH",
+    "cpg", "load", "natural", "scenario", "servo_angles", "signal", "solve_trajectory",
 ]

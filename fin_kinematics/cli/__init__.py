@@ -12,7 +12,7 @@ import sys
 from ..errors import FinError
 
 #: Subcommand modules; each defines ``register(subparsers)``, which sets ``func(args) -> int``.
-COMMANDS = ("solve", "urdf", "view", "animate", "snapshot", "workspace", "reproduce", "study")
+COMMANDS = ("reproduce", "study", "solve", "urdf", "workspace", "view", "animate", "snapshot")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -23,7 +23,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="fin-kinematics", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="fin-kinematics",
+                     description="Kinematics of the hybrid 3R-DoF bio-inspired robotic fin. "
+                                 "Angles in degrees, lengths in mm.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name in COMMANDS:
         importlib.import_module(f"{__name__}.{name}").register(sub)
