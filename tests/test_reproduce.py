@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import fin_kinematics as fk
-from fin_kinematics import claims as cl
+from fin_kinematics.study import claims as cl
 from fin_kinematics.cli import main
-from fin_kinematics.report import PLOTS, paper_report
+from fin_kinematics.study.report import PLOTS, paper_report
 
 DEG = 180.0 / math.pi
 

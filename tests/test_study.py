@@ -1,4 +1,4 @@
-"""The measures of a trajectory (fin_kinematics.study), the inputs they need, the searches and the
+"""The measures of a trajectory (fin_kinematics.study.measures), the inputs they need, the searches and the
 verdict rules, each against an independent oracle: analytic shapes, SPEC §2-3's closed forms."""
 
 import math
@@ -10,10 +10,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import fin_kinematics as fk
-from fin_kinematics import claims as cl
+from fin_kinematics.study import claims as cl
 from fin_kinematics.inputs import cpg, natural, read_signal, signal
-from fin_kinematics.search import beta_max_reach, match_tip_swing
-from fin_kinematics.study import (Span, enclosed_area, extent, fit_ellipse, loop_opening, measure,
+from fin_kinematics.study.search import beta_max_reach, match_tip_swing
+from fin_kinematics.study.measures import (Span, enclosed_area, extent, fit_ellipse, loop_opening, measure,
                                   run, tip_path)
 from fin_kinematics.trajectory import solve_trajectory
 

@@ -26,7 +26,7 @@ def register(sub) -> None:
 
 
 def _reproduce(args) -> int:
-    from ..report import reproduce
+    from ..study.report import reproduce
     start = time.perf_counter()
     command = f"fin-kinematics reproduce --out {args.out}"
     if args.rate != 100.0:

@@ -100,7 +100,7 @@ def command_line(args) -> str:
 
 
 def _study(args) -> int:
-    from ..report import runs_table, signal_report
+    from ..study.report import runs_table, signal_report
     motion = motion_from_args(args)
     report = signal_report(load(args.urdf), motion, args.k, check_limits=args.check_limits,
                            match_tip_swing=args.match_tip_swing,

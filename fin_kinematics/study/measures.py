@@ -22,11 +22,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import FinValueError
-from .fin import Fin
-from .inputs import Motion
-from .limits import TOLERANCE
-from .trajectory import Trajectory, solve_trajectory
+from ..errors import FinValueError
+from ..fin import Fin
+from ..inputs import Motion
+from ..limits import TOLERANCE
+from ..trajectory import Trajectory, solve_trajectory
 
 #: The joints whose ranges a study reports, with their SI unit.
 JOINT_UNITS = {"alpha": "rad", "beta": "rad", "theta_1": "rad", "theta_5": "rad", "psi": "rad",

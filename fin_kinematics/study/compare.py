@@ -5,7 +5,7 @@ the same alpha gives the 3-DoF fin a smaller tip swing, and with the natural inp
 by 0.72 only with the third DoF off. :func:`like_for_like` adds the pairs that are:
 
 - the same tip swing: the 3-DoF run's flap scaled until its tip sweeps the baseline's flap-angle
-  range (:func:`~fin_kinematics.search.match_tip_swing`);
+  range (:func:`~fin_kinematics.study.search.match_tip_swing`);
 - the same input: the 3-DoF fin driven by exactly the baseline's alpha(t), beta(t).
 """
 
@@ -14,11 +14,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from .fin import Fin
-from .inputs import Motion
-from .scenarios import scenario
+from ..fin import Fin
+from ..inputs import Motion
+from ..scenarios import scenario
 from .search import match_tip_swing
-from .study import Study, run
+from .measures import Study, run
 
 #: The ratios a comparison reports: candidate / baseline. The tip path's area and opening are
 #: compared as values only: a retraced 2-DoF path has none, and a ratio to round-off means nothing.

@@ -11,13 +11,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import FinError, FinValueError
-from .fin import Fin
-from .inputs import Motion, cpg
-from .limits import TOLERANCE
-from .study import Study, measure, tip_flap_angle
-from .trajectory import Trajectory, solve_trajectory
-from .validation import finite_number
+from ..errors import FinError, FinValueError
+from ..fin import Fin
+from ..inputs import Motion, cpg
+from ..limits import TOLERANCE
+from .measures import Study, measure, tip_flap_angle
+from ..trajectory import Trajectory, solve_trajectory
+from ..validation import finite_number
 
 
 def match_tip_swing(fin: Fin, motion: Motion, k: float, target: float, *,

@@ -17,15 +17,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
 
-from . import __version__
+from .. import __version__
 from .claims import Claim, pair_claims, paper_claims
 from .compare import Comparison, compare, paper_and_like_for_like, same_tip_swing
-from .errors import FinValueError
-from .fin import Fin, load
-from .inputs import Motion
-from .scenarios import SCENARIOS
+from ..errors import FinValueError
+from ..fin import Fin, load
+from ..inputs import Motion
+from ..scenarios import SCENARIOS
 from .search import BetaReach, beta_max_reach
-from .study import Study, measure, run
+from .measures import Study, measure, run
 
 DEG = 180.0 / math.pi
 MM = 1e3
@@ -112,7 +112,7 @@ class Report:
         rules = [f"- {_ids(ids)}: {rule}." for rule, ids in by_rule.items()]
         if rules:
             out += ["## Rules of the verdicts", "",
-                    "Thresholds are constants of `fin_kinematics.claims`; the paper's 50° and 25° "
+                    "Thresholds are constants of `fin_kinematics.study.claims`; the paper's 50° and 25° "
                     "come from its text. A note marks a value within 2 % of a threshold.", ""]
             out += rules + [""]
         out += ["## Files", ""]

@@ -20,7 +20,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .study import Study
+from .measures import Study
 
 DEG = 180.0 / math.pi
 MM = 1e3

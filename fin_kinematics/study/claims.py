@@ -6,7 +6,7 @@ thresholds of the rules are the constants below; the paper's own numbers (50 deg
 taken from its text.
 
 Rules (r = 3-DoF value / 2-DoF value; rho = loop opening / path extent, see
-:class:`~fin_kinematics.study.TipPath`):
+:class:`~fin_kinematics.study.measures.TipPath`):
 
 - excursion "theta_1,5 > X and < -X": count the four excursions (each servo above +X, each below
   -X): all four, holds; one to three, partly; none, does not hold.
@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 from .compare import Comparison
 from .search import BetaReach
-from .study import Study
+from .measures import Study
 
 HOLDS, PARTLY, FAILS = "holds", "partly", "does not hold"
 VERDICTS = (HOLDS, PARTLY, FAILS)
