@@ -69,8 +69,11 @@ class Fin:
         self.l0 = float(np.linalg.norm(m.jointPlacements[j5].translation
                                        - m.jointPlacements[j1].translation))
         self.L1 = float(np.linalg.norm(m.jointPlacements[j2].translation))
-        lc = self.closure
-        self._spin_iv = lc._iv_spin
+        self._spin_iv = self.closure._iv_spin
+        self._valid = {n: f"[{self.limits[n].lower:.4g}, {self.limits[n].upper:.4g}] rad "
+                          f"([{math.degrees(self.limits[n].lower):.4g}, "
+                          f"{math.degrees(self.limits[n].upper):.4g}] deg)"
+                       for n in ("theta_1", "theta_5", "psi")}
 
     # -- loading ---------------------------------------------------------------------------------
     @classmethod
@@ -130,9 +133,9 @@ class Fin:
         :class:`FinValueError` for NaN, infinite or non-numeric input or
         ``|theta_5 - theta_1| >= 90 deg``, where the loop cannot close.
         """
-        theta_1 = finite_number("theta_1", theta_1, "rad")
-        theta_5 = finite_number("theta_5", theta_5, "rad")
-        psi = finite_number("psi", psi, "rad")
+        theta_1 = finite_number("theta_1", theta_1, "rad", self._valid["theta_1"])
+        theta_5 = finite_number("theta_5", theta_5, "rad", self._valid["theta_5"])
+        psi = finite_number("psi", psi, "rad", self._valid["psi"])
         delta = theta_5 - theta_1
         if not abs(delta) < 0.5 * math.pi:
             raise FinValueError(

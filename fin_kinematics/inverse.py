@@ -32,8 +32,8 @@ def servo_angles(alpha: float, beta: float, k: float, l0: float, L1: float) -> S
     ``l0`` [m] is joint V's distance behind joint I, ``L1`` [m] the lateral link's length.
     """
     alpha = finite_number("alpha", alpha, "rad")
-    beta = finite_number("beta", beta, "rad")
-    k = finite_number("k", k, "")
+    beta = finite_number("beta", beta, "rad", "(-pi/2, pi/2) rad, i.e. (-90, 90) deg")
+    k = finite_number("k", k, "", "[0, 1]")
     if not abs(beta) < math.pi / 2:
         raise FinValueError(f"beta = {beta!r} rad ({math.degrees(beta):.3f} deg) is outside the "
                             f"open range (-90, 90) deg where tan(beta) is defined")

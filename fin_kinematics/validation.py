@@ -8,15 +8,18 @@ import numbers
 from .errors import FinValueError
 
 
-def finite_number(name: str, value: object, unit: str) -> float:
-    """``value`` as a float; a bool, non-real, NaN or infinite value raises FinValueError."""
+def finite_number(name: str, value: object, unit: str, valid: str = "") -> float:
+    """``value`` as a float; a bool, non-real, NaN or infinite value raises FinValueError.
+
+    ``valid`` describes the valid range for the message (e.g. ``"[-1.571, 1.571] rad"``).
+    """
+    expected = f"a finite real number{f' in {unit}' if unit else ''}" + (
+        f", valid range {valid}" if valid else "")
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         shape = getattr(value, "shape", None)
         what = f"an array of shape {shape}" if shape is not None else type(value).__name__
-        raise FinValueError(f"{name} must be a real number{f' in {unit}' if unit else ''}, "
-                            f"got {what}: {value!r}")
+        raise FinValueError(f"{name} must be {expected}; got {what}: {value!r}")
     v = float(value)
     if not math.isfinite(v):
-        raise FinValueError(f"{name} = {v!r} is not finite: expected a finite real number"
-                            f"{f' in {unit}' if unit else ''}")
+        raise FinValueError(f"{name} = {v!r} is not finite: expected {expected}")
     return v
