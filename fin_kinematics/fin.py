@@ -124,10 +124,12 @@ class Fin:
 
     # -- the closed loop -------------------------------------------------------------------------
     def solve(self, theta_1: float, theta_5: float, psi: float = 0.0, *,
-              warm: FinState | None = None, check_limits: bool = True) -> FinState:
+              warm: FinState | None = None, guess: tuple[float, float, float] | None = None,
+              check_limits: bool = True) -> FinState:
         """Close the loop for servo angles ``theta_1``, ``theta_5`` and bend ``psi`` [rad].
 
-        ``warm``: a nearby solved state to start Newton from (trajectories). Raises
+        ``warm``: a nearby solved state to start Newton from (trajectories); or ``guess``:
+        (theta_2 [rad], dz_3 [m], dz_4 [m]) to start from, e.g. extrapolated. Raises
         :class:`LimitError` when a limit is broken (``check_limits=False`` returns the flagged
         state instead), :class:`ClosureError` when Newton does not converge, and
         :class:`FinValueError` for NaN, infinite or non-numeric input or
@@ -141,7 +143,8 @@ class Fin:
             raise FinValueError(
                 f"theta_5 - theta_1 = {delta:.6g} rad ({math.degrees(delta):.3f} deg) must lie in "
                 f"(-90, 90) deg: the rear link cannot reach the connector beyond")
-        guess = (warm.theta_2, warm.dz_3, warm.dz_4) if warm is not None else (0.0, 0.0, 0.0)
+        if guess is None:
+            guess = (warm.theta_2, warm.dz_3, warm.dz_4) if warm is not None else (0.0, 0.0, 0.0)
         sol = self.closure.solve(theta_1, theta_5, guess)
         # the closure's data holds the converged loop with the spin at 0: read the ball's frames
         cdata, ldata = self.closure.constraint_data, self.closure.data
@@ -163,11 +166,13 @@ class Fin:
         return state
 
     def inverse(self, alpha: float, beta: float, k: float = 1.0, *,
-                warm: FinState | None = None, check_limits: bool = True) -> FinState:
+                warm: FinState | None = None, guess: tuple[float, float, float] | None = None,
+                check_limits: bool = True) -> FinState:
         """The fin for flap ``alpha`` and pitch ``beta`` [rad]; ``k`` is the flap's share on the
         spatial mechanism (eq. 27; ``k = 1``: the 2-DoF fin, Psi = 0). See :meth:`solve`."""
         t = servo_angles(alpha, beta, k, self.l0, self.L1)
-        return self.solve(t.theta_1, t.theta_5, t.psi, warm=warm, check_limits=check_limits)
+        return self.solve(t.theta_1, t.theta_5, t.psi, warm=warm, guess=guess,
+                          check_limits=check_limits)
 
 
 def load(urdf: str | Path | None = None, *, prefix: str = "", **xacro_args: object) -> Fin:

@@ -1,6 +1,7 @@
 """A motion through the inverse kinematics and the loop closure, sample by sample.
 
-Each sample is solved by :meth:`Fin.inverse`, warm-started from the previous one. The result holds
+Each sample is solved by :meth:`Fin.inverse`, warm-started from the passive joints extrapolated
+(quadratically, in t) from the previous three samples, or from the previous one. The result holds
 the arrays (SI: s, rad, m) with every limit's margin per sample, the servo rates (differentiated)
 and the passive joints' rates from the constraint Jacobian:
 
@@ -129,6 +130,26 @@ def passive_rates(fin: Fin, state: FinState, theta_1_rate: float, theta_5_rate: 
     return -np.linalg.solve(J_pas, J_act @ np.array([theta_1_rate, theta_5_rate]))
 
 
+def _extrapolate(states: list[FinState], t: list[float], i: int
+                 ) -> tuple[float, float, float] | None:
+    """Newton's start for sample ``i``: (theta_2, dz_3, dz_4) of the last three samples
+    extrapolated to ``t[i]`` by the Lagrange parabola (the last sample alone when there are
+    fewer); None for the first sample (the rest pose)."""
+    if i == 0:
+        return None
+    last = states[-1]
+    if i < 3:
+        return (last.theta_2, last.dz_3, last.dz_4)
+    a, b, c = states[-3], states[-2], last
+    ta, tb, tc, x = t[i - 3], t[i - 2], t[i - 1], t[i]
+    wa = (x - tb) * (x - tc) / ((ta - tb) * (ta - tc))
+    wb = (x - ta) * (x - tc) / ((tb - ta) * (tb - tc))
+    wc = (x - ta) * (x - tb) / ((tc - ta) * (tc - tb))
+    return (wa * a.theta_2 + wb * b.theta_2 + wc * c.theta_2,
+            wa * a.dz_3 + wb * b.dz_3 + wc * c.dz_3,
+            wa * a.dz_4 + wb * b.dz_4 + wc * c.dz_4)
+
+
 def solve_trajectory(fin: Fin, motion: Motion, k: float = 1.0, *, check_limits: bool = True
                      ) -> Trajectory:
     """Solve ``motion`` (alpha, beta in rad) with flap share ``k`` (eq. 27), warm-started.
@@ -138,17 +159,16 @@ def solve_trajectory(fin: Fin, motion: Motion, k: float = 1.0, *, check_limits: 
     """
     n = motion.t.size
     states: list[FinState] = []
-    warm = None
+    t = motion.t.tolist()
     for i in range(n):
         try:
-            s = fin.inverse(float(motion.alpha[i]), float(motion.beta[i]), k, warm=warm,
-                            check_limits=check_limits)
+            s = fin.inverse(float(motion.alpha[i]), float(motion.beta[i]), k,
+                            guess=_extrapolate(states, t, i), check_limits=check_limits)
         except LimitError as e:
             raise LimitError(f"{motion.name}: sample {i} (t = {motion.t[i]:.4g} s): {e}",
                              limit=e.limit, value=e.value, lower=e.lower, upper=e.upper,
                              state=e.state, sample=i) from None
         states.append(s)
-        warm = s
 
     def arr(name: str) -> np.ndarray:
         return np.array([getattr(s, name) for s in states])

@@ -13,6 +13,8 @@ def finite_number(name: str, value: object, unit: str, valid: str = "") -> float
 
     ``valid`` describes the valid range for the message (e.g. ``"[-1.571, 1.571] rad"``).
     """
+    if type(value) is float and math.isfinite(value):  # the common case, without ABC checks
+        return value
     expected = f"a finite real number{f' in {unit}' if unit else ''}" + (
         f", valid range {valid}" if valid else "")
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
