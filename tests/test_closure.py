@@ -140,3 +140,21 @@ def test_right_fin_mirrors_the_left(fin):
         assert (b.theta_2, b.dz_3, b.dz_4) == pytest.approx((a.theta_2, a.dz_3, a.dz_4), abs=1e-12)
         assert b.tip == pytest.approx(a.tip * [1, -1, 1], abs=1e-12)
         assert b.ball_tilt == pytest.approx(a.ball_tilt, abs=1e-9)
+
+
+def test_guess_starts_newton_where_told(fin):
+    ref = fin.solve(0.2, 0.7)
+    near = fin.solve(0.2, 0.7, guess=(ref.theta_2 + 1e-4, ref.dz_3 - 1e-5, ref.dz_4 + 1e-5))
+    assert near.iterations < ref.iterations
+    assert (near.theta_2, near.dz_3, near.dz_4) == pytest.approx(
+        (ref.theta_2, ref.dz_3, ref.dz_4), abs=1e-11)
+
+
+def test_trajectory_extrapolated_starts_take_about_one_newton_step(fin):
+    tr = fk.solve_trajectory(fin, fk.cpg(), k=0.4)
+    assert tr.iterations[3:].mean() < 1.5  # a quadratic predictor: mostly one step
+    assert tr.residual.max() <= 1e-12
+    for i in (0, 100, 400, 660):  # the same solution as a cold solve of the sample
+        cold = fin.solve(tr.theta_1[i], tr.theta_5[i], tr.psi[i])
+        assert (tr.theta_2[i], tr.dz_3[i], tr.dz_4[i]) == pytest.approx(
+            (cold.theta_2, cold.dz_3, cold.dz_4), abs=1e-11)
