@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import FinValueError
-from .validation import finite_number
+from .validation import finite_number, positive_number
 
 #: The window of the recording that eqs. 28-29 fit [s]; outside it the sums grow to +-370 deg.
 NATURAL_WINDOW = (0.0, 6.6)
@@ -59,12 +59,8 @@ class Motion:
 
 
 def _samples(duration: float, rate: float) -> np.ndarray:
-    duration = finite_number("duration", duration, "s")
-    rate = finite_number("rate", rate, "Hz")
-    if duration <= 0:
-        raise FinValueError(f"duration = {duration} s must be > 0")
-    if rate <= 0:
-        raise FinValueError(f"rate = {rate} Hz must be > 0")
+    duration = positive_number("duration", duration, "s")
+    rate = positive_number("rate", rate, "Hz")
     n = int(round(duration * rate)) + 1
     return np.linspace(0.0, duration, n)
 
@@ -75,9 +71,7 @@ def cpg(f: float = 0.15, alpha_max: float = math.radians(60), beta_max: float = 
 
     ``f`` [Hz], amplitudes [rad], ``duration`` [s], ``rate`` [samples/s]. Defaults: §3.
     """
-    f = finite_number("f", f, "Hz")
-    if f <= 0:
-        raise FinValueError(f"f = {f} Hz must be > 0")
+    f = positive_number("f", f, "Hz")
     alpha_max = finite_number("alpha_max", alpha_max, "rad")
     beta_max = finite_number("beta_max", beta_max, "rad")
     t = _samples(duration, rate)
@@ -141,9 +135,7 @@ def signal(t, alpha, beta, name: str = "signal", period: float | None = None) ->
         i = int(np.flatnonzero(step <= 0)[0])
         raise FinValueError(f"t must increase strictly: t[{i}] = {t[i]} s, t[{i + 1}] = {t[i + 1]} s")
     if period is not None:
-        period = finite_number("period", period, "s")
-        if period <= 0:
-            raise FinValueError(f"period = {period} s must be > 0 (or None: no period)")
+        period = positive_number("period", period, "s", " (or None: no period)")
     return Motion(t, alpha, beta, name, period)
 
 

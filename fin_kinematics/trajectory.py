@@ -20,7 +20,7 @@ import numpy as np
 from .errors import LimitError
 from .fin import Fin
 from .inputs import Motion
-from .limits import LIMIT_NAMES, Limits
+from .limits import LIMIT_NAMES, TOLERANCE, Limits
 from .state import FinState
 from .tables import write_columns
 
@@ -67,12 +67,10 @@ class Trajectory:
     @property
     def feasible(self) -> np.ndarray:
         """Per sample: every limit holds (within the limits' round-off tolerance)."""
-        from .limits import TOLERANCE
         return np.all([m >= -TOLERANCE for m in self.margins.values()], axis=0)
 
     def first_violation(self) -> tuple[int, str] | None:
         """(sample index, limit name) of the first broken limit, or None."""
-        from .limits import TOLERANCE
         for i in range(len(self)):
             for name, m in self.margins.items():
                 if m[i] < -TOLERANCE:

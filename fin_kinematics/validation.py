@@ -25,3 +25,14 @@ def finite_number(name: str, value: object, unit: str, valid: str = "") -> float
     if not math.isfinite(v):
         raise FinValueError(f"{name} = {v!r} is not finite: expected {expected}")
     return v
+
+
+def positive_number(name: str, value: object, unit: str, hint: str = "") -> float:
+    """``value`` as a finite float > 0; anything else raises FinValueError naming it.
+
+    ``hint`` follows the message (e.g. ``" (1: real time)"``).
+    """
+    v = finite_number(name, value, unit, "> 0")
+    if not v > 0.0:
+        raise FinValueError(f"{name} = {v!r}{f' {unit}' if unit else ''} must be > 0{hint}")
+    return v

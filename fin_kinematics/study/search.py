@@ -17,7 +17,7 @@ from ..inputs import Motion, cpg
 from ..limits import TOLERANCE
 from .measures import Study, measure, tip_flap_angle
 from ..trajectory import Trajectory, solve_trajectory
-from ..validation import finite_number
+from ..validation import finite_number, positive_number
 
 
 def match_tip_swing(fin: Fin, motion: Motion, k: float, target: float, *,
@@ -98,9 +98,7 @@ def beta_max_reach(fin: Fin, *, alpha_max: float = math.radians(60), f: float = 
     is checked from below. Where the secant cannot help, the bracket is bisected.
     """
     alpha_max = finite_number("alpha_max", alpha_max, "rad")
-    tol = finite_number("tol", tol, "rad")
-    if not tol > 0:
-        raise FinValueError(f"tol = {tol} rad must be > 0")
+    tol = positive_number("tol", tol, "rad")
     span = {lim.name: (lim.upper - lim.lower) or 1.0 for lim in fin.limits}
 
     def evaluate(beta_max: float) -> tuple[float, tuple[str, ...], float]:

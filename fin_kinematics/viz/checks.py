@@ -8,6 +8,7 @@ import re
 import numpy as np
 
 from ..errors import FinValueError
+from ..validation import positive_number
 
 _NAME = re.compile(r"^[A-Za-z0-9_\-]+(/[A-Za-z0-9_\-]+)*$")
 
@@ -90,7 +91,4 @@ def color_int(rgb: np.ndarray) -> int:
 
 def check_positive(name: str, value: object, unit: str) -> float:
     """A finite number > 0 (in ``unit``)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
-            or not np.isfinite(value) or value <= 0:
-        raise FinValueError(f"{name} = {value!r} must be a finite number > 0 [{unit}]")
-    return float(value)
+    return positive_number(name, value, unit)

@@ -23,6 +23,7 @@ import numpy as np
 from ..description.parameters import default_parameters
 from ..errors import FinValueError
 from ..tables import write_rows
+from ..validation import positive_number
 from .region import alpha_range, beta_range
 from .sweep import Progress, task_sweep
 
@@ -33,13 +34,7 @@ DEG = 180.0 / math.pi
 
 def check_length(name: str, value) -> float:
     """``value`` as a link length [m]: a finite number > 0, else :class:`FinValueError`."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise FinValueError(f"design length {name} = {value!r} must be a number in m, > 0")
-    v = float(value)
-    if not math.isfinite(v) or v <= 0.0:
-        raise FinValueError(f"design length {name} = {v!r} m is not a length: it must be a finite "
-                            f"number > 0 m (valid range (0, inf) m)")
-    return v
+    return positive_number(f"design length {name}", value, "m")
 
 
 @dataclass(frozen=True)
