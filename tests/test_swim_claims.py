@@ -1,7 +1,7 @@
 """The swimming claims (2-DoF against 3-DoF): the rule on hand-made numbers, the secant match,
 and ``fin-kinematics swim --claims`` on a short, coarse configuration (normal-force water,
-20 Hz, one period): what it checks (the files, the matches, the verdicts' rule) holds at any
-step."""
+20 Hz, one period; the rises from rest a few hundred seconds): what it checks (the files, the
+matches, the verdicts' rule) holds at any step."""
 
 import json
 import math
@@ -108,8 +108,19 @@ def test_swim_claims_writes_its_files_with_matched_runs(tmp_path):
             assert c["verdict"] == sc.UNTESTED
     rise = next(c for c in doc["claims"] if c["id"] == "emergence")
     if rise["values"]:
-        assert rise["values"]["2dof"] == runs["rise_2dof"]["climb_rate_m_s"]
-        assert rise["values"]["3dof"] == runs["rise_3dof"]["climb_rate_m_s"]
+        # the times of real rises from rest, within what was swum
+        for key in ("2dof", "3dof"):
+            t = runs[f"rise_{key}"]
+            assert rise["values"][key] == t["rise_time_s"]
+            assert 0.0 < t["rise_time_s"] <= t["rise_swum_s"] <= doc["rise_limit_s"]
+    else:
+        assert any(runs[f"rise_{key}"].get("rise_time_s") is None for key in ("2dof", "3dof"))
+    # the turns compared at the same electrical power, scale by scale
+    turns = runs["turns"]
+    if doc["claims"][4]["like_for_like"]:
+        for sc_ in sc.TURN_SCALES:
+            assert turns[f"3dof_right_{sc_:g}"]["electrical_W"] == pytest.approx(
+                turns[f"2dof_right_{sc_:g}"]["electrical_W"], rel=sc.MATCH_TOL)
     lines = p.stdout.splitlines()
     assert [line.split()[0] for line in lines[1:7]] == ids
 
@@ -120,10 +131,21 @@ def test_swim_claims_writes_its_files_with_matched_runs(tmp_path):
     (["--claims-rate", "5"], "--claims-rate"),
     (["--k", "0.3"], "--k"),
     (["--right-scale", "0.5"], "--right-scale"),
+    (["--claims-rise-limit", "0"], "--claims-rise-limit"),
+    (["--claims-rise-limit", "4000"], "--claims-rise-limit"),
 ])
 def test_swim_claims_refuses_bad_input_with_one_line(tmp_path, args, word):
     out = tmp_path / "never"
     p = _cli("--claims", *args, "--out", str(out))
     assert p.returncode == 2
     assert len(p.stderr.strip().splitlines()) == 1 and word in p.stderr
+    assert "Traceback" not in p.stderr and not out.exists()
+
+
+@pytest.mark.parametrize("opt", ["--claims-duration", "--claims-rate", "--claims-rise-limit"])
+def test_claims_options_without_claims_are_refused(tmp_path, opt):
+    out = tmp_path / "never"
+    p = _cli(opt, "30", "--duration", "0.1", "--out", str(out))
+    assert p.returncode == 2, p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1 and opt in p.stderr and "--claims" in p.stderr
     assert "Traceback" not in p.stderr and not out.exists()

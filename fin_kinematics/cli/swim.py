@@ -87,10 +87,14 @@ def register(sub) -> None:
                         help="swim the claims' runs (the CPG, k = 1 against k = 0.4, matched "
                              "power and speed; the gait options are not used) and write "
                              "summary.md and summary.json into --out")
-    claims.add_argument("--claims-duration", type=float, default=CLAIMS_DURATION, metavar="S",
+    claims.add_argument("--claims-duration", type=float, default=None, metavar="S",
                         help=f"each claim run's time (default {CLAIMS_DURATION:g}: two periods)")
-    claims.add_argument("--claims-rate", type=float, default=CLAIMS_RATE, metavar="HZ",
+    claims.add_argument("--claims-rate", type=float, default=None, metavar="HZ",
                         help=f"the claim runs' integration rate (default {CLAIMS_RATE:g})")
+    claims.add_argument("--claims-rise-limit", type=float, default=None, metavar="S",
+                        help="the longest rise from rest the emergence claim swims, (0, 3600] "
+                             "(default 600; a fin that climbs too slowly to rise 1 m in it "
+                             "is not compared)")
     p.set_defaults(func=_swim)
 
 
@@ -150,15 +154,21 @@ def _claims(args) -> int:
         opt = "--" + given[0].replace("_", "-")
         raise FinValueError(f"{opt} with --claims: the claims swim their own gaits (the CPG, "
                             f"k = 1 against k = 0.4); drop {opt}")
-    d = positive_number("--claims-duration", args.claims_duration, "s")
+    d = positive_number("--claims-duration", CLAIMS_DURATION if args.claims_duration is None
+                        else args.claims_duration, "s")
     if d > 600.0:
         raise FinValueError(f"--claims-duration = {d:g} s must be at most 600")
-    r = positive_number("--claims-rate", args.claims_rate, "Hz")
+    r = positive_number("--claims-rate", CLAIMS_RATE if args.claims_rate is None
+                        else args.claims_rate, "Hz")
     if not 10.0 <= r <= 2000.0:
         raise FinValueError(f"--claims-rate = {r:g} Hz must lie in [10, 2000]")
+    from ..swim.claims import RISE_LIMIT, summary_markdown, swim_claims, verdict_lines
+    lim = RISE_LIMIT if args.claims_rise_limit is None else positive_number(
+        "--claims-rise-limit", args.claims_rise_limit, "s")
+    if lim > 3600.0:
+        raise FinValueError(f"--claims-rise-limit = {lim:g} s must be at most 3600")
     out = output_path(args.out) if args.out is not None else None
-    from ..swim.claims import summary_markdown, swim_claims, verdict_lines
-    res = swim_claims(d, r, args.model,
+    res = swim_claims(d, r, args.model, rise_limit=lim,
                       log=lambda s: print(f"fin-kinematics swim: {s}", file=sys.stderr))
     doc = {**res, "claims": [c.to_dict() for c in res["claims"]]}
     if out is not None:
@@ -180,6 +190,11 @@ def _claims(args) -> int:
 def _swim(args) -> int:
     if args.claims:
         return _claims(args)
+    for opt in ("claims_duration", "claims_rate", "claims_rise_limit"):
+        if getattr(args, opt) is not None:
+            flag = "--" + opt.replace("_", "-")
+            raise FinValueError(f"{flag} = {getattr(args, opt):g} without --claims: it sets the "
+                                f"claims' runs; add --claims or drop {flag}")
     from ..dynamics.hydro import Water
     from ..output import output_path, staged_dir
     from ..validation import finite_number, positive_number

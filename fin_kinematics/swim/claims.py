@@ -13,11 +13,13 @@ gait (eqs. 19-20) with the 3-DoF fin's flap scale (its α amplitude) matched by 
 - **hover**: from rest, both fins at a small flap (the 2-DoF fin at :data:`HOVER_SCALE`, the
   3-DoF fin at the same electrical power): the station drift (largest distance from the start
   over the run); smaller wins;
-- **turning**: one fin's flap scaled down (:data:`TURN_SCALES`, the other at full), the smallest
-  turning radius over those scales within the limits (smaller wins) and the yaw rate there;
+- **turning**: one fin's flap scaled down (:data:`TURN_SCALES`, the other at full), the 3-DoF
+  fin at the 2-DoF fin's electrical power at each scale: the smallest turning radius over those
+  scales within the limits (smaller wins) and the yaw rate there;
 - **emergence**: the gait with a pitch bias (:data:`RISE_BETA_SCALE`, :data:`RISE_BIAS`), the
-  3-DoF fin at the same electrical power: the climb rate (higher wins) and the time to rise 1 m
-  at it — see :data:`RISE_WHY`.
+  3-DoF fin at the same electrical power: the time to rise :data:`RISE_HEIGHT` from rest (lower
+  wins), each fin swum from rest until it has risen that far (at most ``rise_limit``); the
+  climb rate of the short runs says how long to swim — see :data:`RISE_WHY`.
 
 A rule compares the ratio r = 3-DoF / 2-DoF (for "higher wins" measures its inverse is used, so
 r < 1 always means the 3-DoF fin is better): wins when r < 1 − :data:`TIE`, ties within
@@ -32,6 +34,7 @@ from dataclasses import dataclass
 
 from ..errors import FinValueError
 from ..verdicts import FAILS, HOLDS, PARTLY, Claim, borderline
+from .measures import RISE
 
 #: The relative band within which the two fins tie (0.05: 5 %).
 TIE = 0.05
@@ -59,11 +62,15 @@ MATCH_TOL = 0.01
 MATCH_ITERATIONS = 6
 #: The range of the α scale the search may try.
 SCALE_RANGE = (0.2, 1.6)
+#: The emergence claim's height [m] (the summaries' rise time's) and the longest rise it
+#: swims [s].
+RISE_HEIGHT = RISE
+RISE_LIMIT = 600.0
 #: What the emergence claim measures, and what it does not.
-RISE_WHY = ("the climb rate is the height gained over the window's whole periods over its "
-            "duration (the heave cancels over a period); a rise of 1 m from rest takes minutes "
-            "at this rate, beyond the runs, so the time to 1 m is 1 m over the climb rate "
-            "(the start's transient not included); the body is neutrally buoyant")
+RISE_WHY = ("the rise time is the first time the body is 1 m above its start, swum from rest "
+            "(the start's transient included); the body is neutrally buoyant, so only the fins "
+            "lift it; the climb rate (height gained over the short run's whole periods over "
+            "their duration) only sets how long each rise is swum")
 
 
 def outcome(value_2dof: float, value_3dof: float, higher_is_better: bool) -> tuple[float, str]:
@@ -137,10 +144,13 @@ class Bench:
         self.runs = 0
 
     def measure(self, k: float, alpha_scale: float = 1.0, beta_scale: float = 1.0,
-                scale: tuple[float, float] = (1.0, 1.0), beta_bias: float = 0.0):
+                scale: tuple[float, float] = (1.0, 1.0), beta_bias: float = 0.0,
+                duration: float | None = None):
         """The :class:`SwimSummary` of the CPG (0.15 Hz, 60 deg, 25 deg) with flap share k, its
         α and β scaled, β offset by ``beta_bias`` [rad], each fin scaled, from rest (limits
-        checked); the run itself is kept as :attr:`last`."""
+        checked), for ``duration`` [s] (default the bench's); the run itself is kept as
+        :attr:`last`."""
+        duration = self.duration if duration is None else duration
         from ..dynamics.cycles import cpg_cycles
         from .gait import Gait, prescribe
         from .measures import summarize
@@ -153,8 +163,8 @@ class Bench:
             m = replace(m, beta=m.beta + beta_bias,
                         name=f"{m.name}, beta + {math.degrees(beta_bias):g} deg")
         gait = Gait(m, k, scale)
-        fins = prescribe(self.robot, self.swimmer.model, gait, self.rate, self.duration)
-        run = self.swimmer.run(gait, self.duration, self.rate, fins=fins)
+        fins = prescribe(self.robot, self.swimmer.model, gait, self.rate, duration)
+        run = self.swimmer.run(gait, duration, self.rate, fins=fins)
         check_torques(run, self.servos, self.wire)
         self.runs += 1
         self.last = run
@@ -207,10 +217,10 @@ def _match(f, cache: dict, x0: float, x1: float, target: float, value, **kw):
 
 
 def swim_claims(duration: float = 14.0, rate: float = 100.0, model: str = "blade",
-                log=None) -> dict:
-    """Every claim (see the module's text) from runs of ``duration`` [s] at ``rate`` [Hz];
-    ``log(text)`` hears each stage. Speeds are compared by magnitude (the CPG may swim
-    backwards: its sign is in the runs). Returns {"claims": [Claim], "runs": {...}, ...}."""
+                log=None, rise_limit: float = RISE_LIMIT) -> dict:
+    """Every claim (see the module's text) from runs of ``duration`` [s] at ``rate`` [Hz] (the
+    rises up to ``rise_limit`` [s]); ``log(text)`` hears each stage. Speeds are compared by
+    magnitude (the CPG may swim backwards: its sign is in the runs). Returns {"claims": [Claim], "runs": {...}, ...}."""
     say = log or (lambda s: None)
     b = Bench(duration, rate, model)
     runs = {}
@@ -288,46 +298,86 @@ def swim_claims(duration: float = 14.0, rate: float = 100.0, model: str = "blade
     runs["rise_3dof"] = {"alpha_scale": a_e, "climb_rate_m_s": c3e[a_e], **e3[a_e].to_dict()}
     rsubj = (f"CPG 0.15 Hz, β x {RISE_BETA_SCALE:g} + {math.degrees(RISE_BIAS):g} deg (2-DoF "
              f"full flap); 3-DoF k = {K3:g}, α x {a_e:.3f}")
-    if c2e > 0 and c3e[a_e] > 0:
+    period = 1.0 / 0.15
+    times = {}
+    for label, k, a, climb in (("2dof", 1.0, 1.0, c2e), ("3dof", K3, a_e, c3e[a_e])):
+        if not climb > 0 or RISE_HEIGHT / climb > rise_limit:
+            continue    # it does not climb, or not fast enough to reach the height in time
+        # swim whole periods from rest, a third longer than the short run's climb needs; the
+        # climb slows after the start, so a rise not reached is swum again, longer by what its
+        # second half's climb rate needs for the rest (at least a quarter longer)
+        T = period * math.ceil((1.3 * RISE_HEIGHT / climb + duration) / period)
+        while True:
+            T = min(T, rise_limit)
+            say(f"emergence: the {label[0]}-DoF fin rising {RISE_HEIGHT:g} m (up to {T:.0f} s)")
+            r = b.measure(k, a, RISE_BETA_SCALE, beta_bias=RISE_BIAS, duration=T)
+            if r.rise_time is not None or T >= rise_limit:
+                break
+            z, half = b.last.position[:, 2], b.last.t.size // 2
+            late = (z[-1] - z[half]) / (b.last.t[-1] - b.last.t[half])
+            more = 1.3 * (RISE_HEIGHT - (z[-1] - z[0])) / late if late > 0 else T
+            T = period * math.ceil((T + max(more, 0.25 * T)) / period)
+        runs[f"rise_{label}"]["rise_swum_s"] = T
+        runs[f"rise_{label}"]["rise_time_s"] = r.rise_time
+        if r.rise_time is not None:
+            times[label] = r.rise_time
+    rise_note = (f"{note_e}; climb rate over the short runs: 2-DoF {c2e:.3g} m/s, 3-DoF "
+                 f"{c3e[a_e]:.3g} m/s; {RISE_WHY}")
+    if len(times) == 2:
         claims.append(_row(
-            "emergence", HOVER, f"climb rate at the same electrical power "
-            f"({e2.electrical:.3g} W)", "m/s", c2e, c3e[a_e], True, rsubj, lfl_e,
-            f"{note_e}; time to rise 1 m at that rate: 2-DoF {1.0 / c2e:.0f} s, 3-DoF "
-            f"{1.0 / c3e[a_e]:.0f} s; {RISE_WHY}"))
+            "emergence", HOVER, f"time to rise {RISE_HEIGHT:g} m from rest at the same "
+            f"electrical power ({e2.electrical:.3g} W)", "s", times["2dof"], times["3dof"],
+            False, rsubj, lfl_e, rise_note))
     else:
+        which = [f"{x[0]}-DoF" for x in ("2dof", "3dof") if x not in times]
+        which = (f"the {which[0]} fin does not" if len(which) == 1 else "neither fin does")
         claims.append(Claim(
             id="emergence", source="§4", subject=rsubj, paper=HOVER,
-            measured=f"climb rate 2-DoF {c2e:.3g} m/s, 3-DoF {c3e[a_e]:.3g} m/s", values={},
-            rule=RULE, verdict=UNTESTED, note="the emergence gait does not climb for both fins"))
-    say("turning: one fin scaled down")
-    turns, best = {}, {}
-    for label, k, a in (("2dof", 1.0, 1.0), ("3dof", K3, a_p)):
-        for sc in TURN_SCALES:
-            t = b.measure(k, a, scale=(1.0, sc))
-            turns[f"{label}_right_{sc:g}"] = {"alpha_scale": a, **t.to_dict()}
+            measured=f"{which} rise {RISE_HEIGHT:g} m from rest within {rise_limit:g} s",
+            values={}, rule=RULE, verdict=UNTESTED, note=rise_note))
+    say("turning: one fin scaled down, the 3-DoF fin at the 2-DoF's power")
+    turns, best, notes, lfl_t = {}, {}, [], True
+    for sc in TURN_SCALES:
+        t2 = b.measure(1.0, 1.0, scale=(1.0, sc))
+        turns[f"2dof_right_{sc:g}"] = {"alpha_scale": 1.0, **t2.to_dict()}
+        ct = {}
+
+        def turn(a, sc=sc):
+            if a not in ct:
+                ct[a] = b.measure(K3, a, scale=(1.0, sc))
+            return ct[a]
+        a_t, ok, note = _match(lambda a: turn(a).electrical, ct, a_p, a_p * 0.95,
+                               t2.electrical, lambda s: s.electrical)
+        t3 = ct[a_t]
+        lfl_t = lfl_t and ok
+        notes.append(f"right x {sc:g}: 3-DoF α x {a_t:.3f}, {note}")
+        turns[f"3dof_right_{sc:g}"] = {"alpha_scale": a_t, **t3.to_dict()}
+        for label, t in (("2dof", t2), ("3dof", t3)):
             if t.turn_radius is not None and (label not in best
                                               or t.turn_radius < best[label][1].turn_radius):
                 best[label] = (sc, t)
     runs["turns"] = turns
     subj = (f"CPG 0.15 Hz, right fin at {', '.join(f'{x:g}' for x in TURN_SCALES)} of its "
-            f"flap; 2-DoF k = 1; 3-DoF k = {K3:g}, α x {a_p:.3f} (the same power at full flap)")
+            f"flap; 2-DoF k = 1 (left fin full); 3-DoF k = {K3:g}, α matched to the 2-DoF "
+            f"fin's electrical power at each scale")
     if len(best) == 2:
         (s2t, t2), (s3t, t3) = best["2dof"], best["3dof"]
-        tnote = (f"the 3-DoF fin's α scale is the speed claim's power match ({note_p}); at the "
-                 f"smallest radius the electrical power is 2-DoF {t2.electrical:.3g} W, 3-DoF "
-                 f"{t3.electrical:.3g} W ({t3.electrical / t2.electrical - 1.0:+.1%})")
+        tnote = (f"{'; '.join(notes)}; at the smallest radius the electrical power is 2-DoF "
+                 f"{t2.electrical:.3g} W, 3-DoF {t3.electrical:.3g} W "
+                 f"({t3.electrical / t2.electrical - 1.0:+.1%})")
         claims.append(_row("turn_radius", MANOEUVRE, f"smallest turning radius (2-DoF right x "
                            f"{s2t:g}, 3-DoF right x {s3t:g})", "m", t2.turn_radius,
-                           t3.turn_radius, False, subj, lfl_p, tnote))
+                           t3.turn_radius, False, subj, lfl_t, tnote))
         claims.append(_row("yaw_rate", MANOEUVRE, "yaw rate at the smallest radius", "deg/s",
                            abs(math.degrees(t2.yaw_rate)), abs(math.degrees(t3.yaw_rate)),
-                           True, subj, lfl_p, tnote))
+                           True, subj, lfl_t, tnote))
     else:
         claims.append(Claim(id="turn_radius", source="§1, §5", subject=subj, paper=MANOEUVRE,
                             measured="a fin swam straight at every scale", values={},
                             rule=RULE, verdict=UNTESTED, note="no turn to compare"))
     return {"duration_s": duration, "rate_hz": rate, "water_model": model, "k_3dof": K3,
             "tie": TIE, "match_tolerance": MATCH_TOL, "rule": RULE, "runs_swum": b.runs,
+            "rise_limit_s": rise_limit,
             "claims": claims, "runs": runs}
 
 
