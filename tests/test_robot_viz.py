@@ -3,7 +3,6 @@ hull and both fins, each loop closed at every keyframe, and the documentation's 
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -12,9 +11,8 @@ import numpy as np
 import pytest
 
 import fin_kinematics as fk
-from fin_kinematics.viz import find_chromium
 
-from viz_support import animation_keyframes, ctrl_c, page_commands, running_view
+from viz_support import animation_keyframes, ctrl_c, page_commands, require_chromium, running_view
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT_PNG = ROOT / "docs" / "img" / "manta.png"
@@ -83,10 +81,7 @@ def test_view_robot_serves_both_fins_and_stops_on_ctrl_c():
 @pytest.mark.slow
 @pytest.mark.browser
 def test_the_robot_picture_is_what_its_command_draws(tmp_path):
-    if find_chromium() is None:
-        if os.environ.get("FIN_REQUIRE_BROWSER") == "1":
-            pytest.fail("Chromium is not installed, and FIN_REQUIRE_BROWSER=1")
-        pytest.skip("Chromium is not installed (apt-get install chromium)")
+    require_chromium()
     from PIL import Image
     assert ROBOT_PNG.is_file(), f"{ROBOT_PNG} is missing"
     out = run(*ROBOT_COMMAND, str(tmp_path / "manta.png"))

@@ -243,7 +243,7 @@ def test_cli_swim_json_and_out(tmp_path):
     assert d["yaw_rate_deg_s"] != 0.0 and d["turn_radius_m"] > 0
     assert d["water_model"] == "blade"  # the default
     assert sorted(p.name for p in out.iterdir()) == ["path.png", "speed.png", "summary.json",
-                                                     "trajectory.csv"]
+                                                     "swim.html", "trajectory.csv"]
     rows = (out / "trajectory.csv").read_text().splitlines()
     assert len(rows) == 2 + 100 and rows[0].startswith("t_s,x_m,y_m,z_m,qx,qy,qz,qw")
 

@@ -6,7 +6,6 @@ These tests skip when Chromium is missing, and fail instead when FIN_REQUIRE_BRO
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -15,9 +14,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fin_kinematics.viz import Viewer, find_chromium, screenshot
+from fin_kinematics.viz import Viewer, screenshot
 
-from viz_support import bbox, foreground, iou
+from viz_support import bbox, foreground, iou, require_chromium
 
 pytestmark = pytest.mark.browser
 
@@ -29,13 +28,7 @@ README_COMMAND = ("snapshot", "--scenario", "1", "--compare", "--time", "1.0", "
 
 @pytest.fixture(scope="session", autouse=True)
 def chromium():
-    path = find_chromium()
-    if path is None:
-        msg = "Chromium is not installed (apt-get install chromium)"
-        if os.environ.get("FIN_REQUIRE_BROWSER") == "1":
-            pytest.fail(f"{msg}, and FIN_REQUIRE_BROWSER=1")
-        pytest.skip(msg)
-    return path
+    return require_chromium()
 
 
 def _png(path: Path) -> np.ndarray:

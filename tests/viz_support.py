@@ -18,6 +18,22 @@ import umsgpack
 from meshcat import transformations as tf
 
 
+def require_chromium() -> str:
+    """Chromium's path; a test without it is skipped, or fails when FIN_REQUIRE_BROWSER=1 (CI)."""
+    import os
+
+    import pytest
+
+    from fin_kinematics.viz import find_chromium
+    path = find_chromium()
+    if path is None:
+        msg = "Chromium is not installed (apt-get install chromium)"
+        if os.environ.get("FIN_REQUIRE_BROWSER") == "1":
+            pytest.fail(f"{msg}, and FIN_REQUIRE_BROWSER=1")
+        pytest.skip(msg)
+    return path
+
+
 def page_commands(html: str) -> list[dict]:
     """The meshcat commands a page replays, decoded from its embedded base64 list."""
     m = re.search(r"var commands = (\[.*?\]);", html, re.S)

@@ -3,7 +3,9 @@
 The body's 6-DoF motion from the fins' prescribed gaits (each fin's closed loop from its servo
 angles), the water's loads on the fins and the hull, weight and buoyancy; the measures a builder
 asks (speed, bobbing, turning, rising, station keeping, cost of transport); with ``--out`` the
-body's trajectory as CSV and its plots. Angles in degrees, lengths in m for the path.
+body's trajectory as CSV, its plots, and ``swim.html``: a self-contained meshcat page of the robot
+swimming with its trail (:mod:`fin_kinematics.viz.swim_animation`). Angles in degrees, lengths in
+m for the path.
 """
 
 from __future__ import annotations
@@ -80,7 +82,9 @@ def register(sub) -> None:
                    help="slow the gait down to meet the servos' speed and acceleration limits "
                         "(a warning says by how much)")
     p.add_argument("--out", metavar="DIR",
-                   help="write trajectory.csv, summary.json, path.png and speed.png into DIR")
+                   help="write trajectory.csv, summary.json, path.png, speed.png and swim.html "
+                        "(the robot swimming with its trail, a self-contained meshcat page) "
+                        "into DIR")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     claims = p.add_argument_group("the paper's locomotion claims (2-DoF against 3-DoF)")
     claims.add_argument("--claims", action="store_true",
@@ -252,11 +256,15 @@ def _swim(args) -> int:
          "lag_deg": args.lag, "water_model": water.model, **d}
     if out is not None:
         from ..swim.output import plot_path, plot_speed, write_csv
+        from ..viz.swim_animation import swim_scene
         with staged_dir(out) as tmp:
             write_csv(run, electrical_power(run, servos, wire), tmp / "trajectory.csv")
             (tmp / "summary.json").write_text(json.dumps(d, indent=1, allow_nan=False) + "\n")
             plot_path(run, tmp / "path.png", f"the manta's path: {name}")
             plot_speed(run, tmp / "speed.png", f"the manta's speed: {name}")
+            scene = swim_scene(robot.left, run.t, run.position, run.orientation,
+                               swimmer.robot_configurations(run))
+            scene.viewer.save_html(tmp / "swim.html", title=f"the manta swimming: {name}")
     if args.json:
         print(json.dumps(d, indent=1, allow_nan=False))
         return 0
@@ -277,5 +285,5 @@ def _swim(args) -> int:
           f"{opt(summary.cost_of_transport, '.2f', 'J/(kg m)')}; thrust {summary.mean_thrust:.4f} N,"
           f" hull drag {summary.mean_drag:.4f} N")
     if out is not None:
-        print(f"wrote {out}/trajectory.csv, summary.json, path.png, speed.png")
+        print(f"wrote {out}/trajectory.csv, summary.json, path.png, speed.png, swim.html")
     return 0

@@ -176,6 +176,25 @@ class Swimmer:
             "potential": hull.potential(pose.translation, R)
             + 0.5 * float(self._spring_k @ (psi * psi))}
 
+    def robot_configurations(self, run: SwimRun) -> np.ndarray:
+        """The fins' joints at every sample of ``run`` (N, nq) as configurations of the robot's
+        own model (:attr:`Robot.model`, which draws the meshes): the rear links' spins at 0, as
+        locked in the swimming model; ψ2 and ψ3, free joints here, are mimics of ψ1 there (the
+        gait gives all three ψ/3)."""
+        rm = self.robot.model
+        src, dst = [], []
+        for j in range(1, self.model.njoints):
+            jm = self.model.joints[j]
+            jr = rm.joints[rm.getJointId(self.model.names[j])]
+            if jr.nq == 0:  # a mimic: its q is the mimicked joint's
+                continue
+            src += range(jm.idx_q, jm.idx_q + jm.nq)
+            dst += range(jr.idx_q, jr.idx_q + jr.nq)
+        rows = np.array([run.fins.row(i) for i in range(len(run.t))])
+        q = np.tile(pin.neutral(rm), (len(rows), 1))
+        q[:, dst] = run.fins.q[rows][:, src]
+        return q
+
     # -- the run ----------------------------------------------------------------------------------
     def run(self, gait: Gait, duration: float, rate: float = RATE, *,
             integrator: str = "heun", fins: PrescribedFins | None = None,

@@ -7,6 +7,7 @@
 - :meth:`Viewer.annotate`: the picture's key, axes, scale bar, time stamp, link colours
   (:mod:`.annotations`).
 - :mod:`.movie`: the fin as a GIF or MP4 (matplotlib 3-D frames, headless).
+- :mod:`.swim_animation`: the manta swimming free, with its trail (a run of ``swim``).
 - :mod:`.server` (meshcat on loopback), :mod:`.page` (the static page), :mod:`.recorder` (the
   offline scene), :mod:`.browser` (pictures by headless Chromium), :mod:`.animation`,
   :mod:`.shapes`, :mod:`.fin_drawing`.

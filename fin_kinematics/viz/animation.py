@@ -39,9 +39,15 @@ def build_animation(vis, tracks: Mapping[str, tuple[FinDrawing, Trajectory]], ra
     once (a fin per entry), keyed at most ``rate`` times per second of each trajectory."""
     anim = Animation(default_framerate=1)
     for drawing, traj in tracks.values():
-        for i in keyframe_indices(traj.t, rate):
-            key_time = float(traj.t[i] - traj.t[0])
-            with anim.at_frame(vis, key_time) as frame:
-                for path, T in drawing.placements(traj.q[i]).items():
-                    frame[path].set_transform(T)
+        key_placements(anim, vis, drawing, traj.t, traj.q, keyframe_indices(traj.t, rate))
     return anim
+
+
+def key_placements(anim: Animation, vis, drawing: FinDrawing, t: np.ndarray, q: np.ndarray,
+                   keys: np.ndarray) -> None:
+    """Key in ``anim`` every mesh of ``drawing`` at the samples ``keys`` of times ``t`` [s] and
+    configurations ``q`` (N, nq) of the drawing's model (key times from ``t[0]``)."""
+    for i in keys:
+        with anim.at_frame(vis, float(t[i] - t[0])) as frame:
+            for path, T in drawing.placements(q[i]).items():
+                frame[path].set_transform(T)

@@ -231,17 +231,18 @@ def draw_time(vis, layout: Layout, t: float, path: str = f"{ROOT}/time/now") -> 
     _text(vis, path, layout, time_text(t), u0, 80, 40)
 
 
-def draw_time_steps(vis, layout: Layout, duration: float) -> list[tuple[str, float]]:
-    """One time-stamp label per :data:`TIME_STEP` over ``duration`` [s], all hidden but the
-    first; returns (path, start time) per label, for :func:`time_tracks`."""
-    n = int(math.floor(duration / TIME_STEP + 1e-9)) + 1
+def draw_time_steps(vis, layout: Layout, duration: float, step: float = TIME_STEP
+                    ) -> list[tuple[str, float]]:
+    """One time-stamp label per ``step`` [s] (default :data:`TIME_STEP`) over ``duration`` [s],
+    all hidden but the first; returns (path, start time) per label, for :func:`time_tracks`."""
+    n = int(math.floor(duration / step + 1e-9)) + 1
     out = []
     for k in range(n):
         path = f"{ROOT}/time/step_{k:04d}"
         u0 = layout.width * (1 - INSETS[0]) + 16
-        _text(vis, path, layout, f"t = {k * TIME_STEP:.1f} s", u0, 80, 40)
+        _text(vis, path, layout, f"t = {k * step:.1f} s", u0, 80, 40)
         vis[path].set_property("visible", k == 0)
-        out.append((path, k * TIME_STEP))
+        out.append((path, k * step))
     return out
 
 
