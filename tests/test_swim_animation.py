@@ -288,3 +288,25 @@ def test_a_still_late_in_the_run_shows_the_trail(robot, swimmer, run, tmp_path):
            for at, img in pictures.items()}
     print(f"\ntrail pixels: {red}")
     assert red[end] > 200 + red[0.0]
+
+
+@pytest.mark.slow
+@pytest.mark.browser
+def test_the_swim_picture_is_what_its_generator_draws(tmp_path):
+    """docs/img/swim.png is current: its generator's fresh picture matches it."""
+    require_chromium()
+    from pathlib import Path
+
+    from PIL import Image
+    root = Path(__file__).resolve().parents[1]
+    committed = root / "docs" / "img" / "swim.png"
+    assert committed.is_file() and committed.stat().st_size < 150_000
+    r = subprocess.run([sys.executable, str(root / "benchmarks" / "swim_picture.py"), "--out",
+                        str(tmp_path / "swim.png")], capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr
+    now = np.asarray(Image.open(tmp_path / "swim.png").convert("RGB")).astype(int)
+    old = np.asarray(Image.open(committed).convert("RGB")).astype(int)
+    assert now.shape == old.shape
+    differ = (np.abs(now - old).max(axis=2) > 40).mean()
+    assert differ < 0.01, ("docs/img/swim.png is out of date: regenerate it with "
+                           "python benchmarks/swim_picture.py")

@@ -6,6 +6,9 @@
   torque ``<side>_<servo>_Nm``; servo_power_W (mechanical) and electrical_W;
 - ``path.png``: the path seen from above (x, y) and from the side (x, z) [m];
 - ``speed.png``: the surge speed and the horizontal speed over time [m/s].
+
+``swim --out`` also writes ``swim.html``, the run as a meshcat animation
+(:mod:`fin_kinematics.viz.swim_animation`, made by the command: this layer draws no scene).
 """
 
 from __future__ import annotations
