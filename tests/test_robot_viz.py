@@ -12,7 +12,8 @@ import pytest
 
 import fin_kinematics as fk
 
-from viz_support import animation_keyframes, ctrl_c, page_commands, require_chromium, running_view
+from viz_support import (animation_keyframes, ctrl_c, page_commands, picture_difference,
+                         require_chromium, running_view)
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT_PNG = ROOT / "docs" / "img" / "manta.png"
@@ -82,13 +83,9 @@ def test_view_robot_serves_both_fins_and_stops_on_ctrl_c():
 @pytest.mark.browser
 def test_the_robot_picture_is_what_its_command_draws(tmp_path):
     require_chromium()
-    from PIL import Image
     assert ROBOT_PNG.is_file(), f"{ROBOT_PNG} is missing"
     out = run(*ROBOT_COMMAND, str(tmp_path / "manta.png"))
     assert out.returncode == 0, out.stderr
-    now = np.asarray(Image.open(tmp_path / "manta.png").convert("RGB")).astype(int)
-    committed = np.asarray(Image.open(ROBOT_PNG).convert("RGB")).astype(int)
-    assert now.shape == committed.shape
-    differ = (np.abs(now - committed).max(axis=2) > 40).mean()
+    differ = picture_difference(tmp_path / "manta.png", ROBOT_PNG)
     assert differ < 0.01, ("docs/img/manta.png is out of date: regenerate it with "
                            "fin-kinematics " + " ".join(ROBOT_COMMAND) + " docs/img/manta.png")

@@ -23,7 +23,8 @@ from fin_kinematics.swim.swimmer import Swimmer
 from fin_kinematics.viz import screenshot
 from fin_kinematics.viz.swim_animation import MAX_KEYFRAMES, grid_spacing, swim_keys, swim_scene
 
-from viz_support import animation_keyframes, foreground, page_commands, require_chromium
+from viz_support import (animation_keyframes, foreground, page_commands, picture_difference,
+                         require_chromium)
 
 RATE = 100.0
 DURATION = 2.0
@@ -297,16 +298,13 @@ def test_the_swim_picture_is_what_its_generator_draws(tmp_path):
     require_chromium()
     from pathlib import Path
 
-    from PIL import Image
     root = Path(__file__).resolve().parents[1]
     committed = root / "docs" / "img" / "swim.png"
     assert committed.is_file() and committed.stat().st_size < 150_000
     r = subprocess.run([sys.executable, str(root / "benchmarks" / "swim_picture.py"), "--out",
                         str(tmp_path / "swim.png")], capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stderr
-    now = np.asarray(Image.open(tmp_path / "swim.png").convert("RGB")).astype(int)
-    old = np.asarray(Image.open(committed).convert("RGB")).astype(int)
-    assert now.shape == old.shape
-    differ = (np.abs(now - old).max(axis=2) > 40).mean()
+    differ = picture_difference(tmp_path / "swim.png", committed)
+    print(f"\nswim picture: {differ:.3%} of the pixels differ from a fresh rendering")
     assert differ < 0.01, ("docs/img/swim.png is out of date: regenerate it with "
                            "python benchmarks/swim_picture.py")

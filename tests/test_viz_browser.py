@@ -16,7 +16,7 @@ from PIL import Image
 
 from fin_kinematics.viz import Viewer, screenshot
 
-from viz_support import bbox, foreground, iou, require_chromium
+from viz_support import bbox, foreground, iou, picture_difference, require_chromium
 
 pytestmark = pytest.mark.browser
 
@@ -124,10 +124,8 @@ def test_the_readme_picture_is_what_its_command_draws(tmp_path):
     assert README_PNG.is_file(), f"{README_PNG} is missing"
     out = _cli(*README_COMMAND, str(tmp_path / "fin.png"))
     assert out.returncode == 0, out.stderr
-    now, committed = _png(tmp_path / "fin.png"), _png(README_PNG)
-    assert now.shape == committed.shape
-    differ = (np.abs(now.astype(int) - committed.astype(int)).max(axis=2) > 40).mean()
+    differ = picture_difference(tmp_path / "fin.png", README_PNG)
     print(f"\nREADME picture: {differ:.3%} of the pixels differ from a fresh rendering")
     assert differ < 0.01, ("docs/img/fin.png is out of date: regenerate it with "
                            "fin-kinematics " + " ".join(README_COMMAND) + " docs/img/fin.png")
-    assert foreground(committed).mean() > 0.03
+    assert foreground(_png(README_PNG)).mean() > 0.03

@@ -34,6 +34,17 @@ def require_chromium() -> str:
     return path
 
 
+def picture_difference(fresh, committed) -> float:
+    """The share of pixels of two pictures (PNG files of one size) that differ by more than 40
+    in some channel: a committed picture is current when a fresh rendering's share is < 1 %."""
+    from PIL import Image
+
+    now = np.asarray(Image.open(fresh).convert("RGB")).astype(int)
+    old = np.asarray(Image.open(committed).convert("RGB")).astype(int)
+    assert now.shape == old.shape, f"{fresh} is {now.shape}, {committed} {old.shape}"
+    return float((np.abs(now - old).max(axis=2) > 40).mean())
+
+
 def page_commands(html: str) -> list[dict]:
     """The meshcat commands a page replays, decoded from its embedded base64 list."""
     m = re.search(r"var commands = (\[.*?\]);", html, re.S)
