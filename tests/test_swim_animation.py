@@ -119,6 +119,7 @@ def test_each_mesh_is_keyed_where_the_floating_robots_kinematics_put_it(commands
             time, T = frames[f"/meshcat/manta/{n}"][k]
             assert time == pytest.approx(run.t[i] - run.t[0], abs=1e-12)
             worst = max(worst, float(np.abs(base @ T - gdata.oMg[j].homogeneous).max()))
+    print(f"\nworst mesh placement difference {worst:.2e}")
     assert worst < 1e-9
 
 
