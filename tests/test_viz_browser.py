@@ -6,7 +6,6 @@ These tests skip when Chromium is missing, and fail instead when FIN_REQUIRE_BRO
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -15,9 +14,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from fin_kinematics.viz import Viewer, find_chromium, screenshot
+from fin_kinematics.viz import Viewer, screenshot
 
-from viz_support import bbox, foreground, iou
+from viz_support import bbox, foreground, iou, picture_difference, require_chromium
 
 pytestmark = pytest.mark.browser
 
@@ -29,13 +28,7 @@ README_COMMAND = ("snapshot", "--scenario", "1", "--compare", "--time", "1.0", "
 
 @pytest.fixture(scope="session", autouse=True)
 def chromium():
-    path = find_chromium()
-    if path is None:
-        msg = "Chromium is not installed (apt-get install chromium)"
-        if os.environ.get("FIN_REQUIRE_BROWSER") == "1":
-            pytest.fail(f"{msg}, and FIN_REQUIRE_BROWSER=1")
-        pytest.skip(msg)
-    return path
+    return require_chromium()
 
 
 def _png(path: Path) -> np.ndarray:
@@ -131,10 +124,8 @@ def test_the_readme_picture_is_what_its_command_draws(tmp_path):
     assert README_PNG.is_file(), f"{README_PNG} is missing"
     out = _cli(*README_COMMAND, str(tmp_path / "fin.png"))
     assert out.returncode == 0, out.stderr
-    now, committed = _png(tmp_path / "fin.png"), _png(README_PNG)
-    assert now.shape == committed.shape
-    differ = (np.abs(now.astype(int) - committed.astype(int)).max(axis=2) > 40).mean()
+    differ = picture_difference(tmp_path / "fin.png", README_PNG)
     print(f"\nREADME picture: {differ:.3%} of the pixels differ from a fresh rendering")
     assert differ < 0.01, ("docs/img/fin.png is out of date: regenerate it with "
                            "fin-kinematics " + " ".join(README_COMMAND) + " docs/img/fin.png")
-    assert foreground(committed).mean() > 0.03
+    assert foreground(_png(README_PNG)).mean() > 0.03
