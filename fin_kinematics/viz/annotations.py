@@ -147,8 +147,10 @@ def scale_length(layout: Layout, target_px: float = 160.0) -> float:
     return min(options, key=lambda m: abs(math.log(m / layout.metres(target_px))))
 
 
-def draw_axes(vis, layout: Layout) -> None:
-    """Arrows along x, y, z from a point at the bottom-left of the picture, labelled."""
+def draw_axes(vis, layout: Layout, labels: dict | None = None) -> None:
+    """Arrows along x, y, z from a point at the bottom-left of the picture, labelled
+    (:data:`AXIS_LABELS`, the fin's, unless ``labels`` says otherwise)."""
+    labels = {**AXIS_LABELS, **(labels or {})}
     from .shapes import polyline_object
 
     origin = layout.point(0.08 * layout.width, _REF_HEIGHT - 0.12 * _REF_HEIGHT)
@@ -166,7 +168,7 @@ def draw_axes(vis, layout: Layout) -> None:
         n = np.linalg.norm(on_picture)
         push = on_picture / n if n > 0.2 else np.array([0.7, -0.7])
         h = layout.metres(27)
-        obj, corners = label_object(AXIS_LABELS[axis], h, color=color, right=right, up=up)
+        obj, corners = label_object(labels[axis], h, color=color, right=right, up=up)
         half_w = 0.5 * float(np.linalg.norm(corners[1] - corners[0]))
         where = tip + (push[0] * (half_w + layout.metres(6))) * right \
             + (push[1] * (0.5 * h + layout.metres(6))) * up

@@ -237,11 +237,15 @@ def _draw_trail(vis, t, position, keys, radius, now) -> list[tuple[str, int, int
     return out
 
 
+#: The world's axes as the key labels them (the robot starts heading along x, z up).
+WORLD_AXES = {"x": "x (start heading)", "y": "y left", "z": "z up"}
+
+
 def _draw_key(vis, camera: Camera, aspect, drawing, spacing) -> notes.Layout:
     """The picture's key (:mod:`.annotations`): axes, scale bar, colours; returns its layout
     (for the clock)."""
     layout = notes.Layout(camera, aspect)
-    notes.draw_axes(vis, layout)
+    notes.draw_axes(vis, layout, WORLD_AXES)
     notes.draw_scale_bar(vis, layout)
     entries = notes.key_entries([drawing], False) + [
         ("path of the body", TRAIL_COLOR), ("start", START_COLOR),
