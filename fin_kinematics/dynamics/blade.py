@@ -183,23 +183,44 @@ def strip_forces(W, e_c, n, s, chord, area, omega_p, *, density: float, slope: f
     if lag is not None:
         w = _dot(W, n)
         W = W + (lag(w) - w)[..., None] * n
-    V = np.sqrt(_dot(W, W))
-    safe = np.where(V > 0.0, V, 1.0)
-    sin_a = np.where(V > 0.0, _dot(W, n) / safe, 0.0)
-    cos_a = np.where(V > 0.0, _dot(W, e_c) / safe, 1.0)
+    f_c, f_n, x_cp, sig = strip_components(
+        _dot(W, n), _dot(W, e_c), np.sqrt(_dot(W, W)), chord, area, omega_p, density=density,
+        slope=slope, aspect_ratio=aspect_ratio, c_n90=c_n90, c_d0=c_d0,
+        stall_angle=stall_angle, stall_width=stall_width, lift_scale=lift_scale, c_rot=c_rot,
+        lag=lag)
+    F = f_c[..., None] * e_c + f_n[..., None] * n
+    return F, x_cp, sig
+
+
+def strip_components(w_n, w_c, speed, chord, area, omega_p, *, density: float, slope: float,
+                     aspect_ratio: float, c_n90: float, c_d0: float = C_D0,
+                     stall_angle: float = STALL_ANGLE, stall_width: float = STALL_WIDTH,
+                     lift_scale: float = 1.0, c_rot: float = C_ROT, lag=None):
+    """:func:`strip_forces` in the strip's own axes: from the water's velocity in the chord
+    plane given by its components w_n = W·n̂, w_c = W·ê_c [m/s] and its speed V = |W|
+    (= √(w_n² + w_c²)), the circulatory force's components along ê_c and n̂ [N], the chordwise
+    point where it acts (a fraction of the chord from the leading edge) and σ; arrays broadcast
+    over (..., strips), the other arguments as in :func:`strip_forces` (``lag`` applied to the
+    rotational force; the incidence's lag is the caller's)."""
+    moving = speed > 0.0
+    if moving.all():  # the same values without the masks' cost
+        sin_a, cos_a = w_n / speed, w_c / speed
+    else:
+        safe = np.where(moving, speed, 1.0)
+        sin_a = np.where(moving, w_n / safe, 0.0)
+        cos_a = np.where(moving, w_c / safe, 1.0)
     cl, cd, sig = coefficients(sin_a, cos_a, slope=slope, aspect_ratio=aspect_ratio,
                                c_n90=c_n90, c_d0=c_d0, stall_angle=stall_angle,
                                stall_width=stall_width, lift_scale=lift_scale)
-    q = 0.5 * density * area * V * V
+    q = 0.5 * density * area * speed * speed
     f_c = q * (cd * cos_a - cl * sin_a)
     forward = cos_a >= 0.0  # the flow meets the leading edge
-    rot = c_rot * density * _dot(W, e_c) * chord * area * omega_p
+    rot = c_rot * density * w_c * chord * area * omega_p
     if lag is not None:
         rot = lag(rot)
     f_n = q * (cl * cos_a + cd * sin_a) + rot
-    F = f_c[..., None] * e_c + f_n[..., None] * n
-    x_cp = (1.0 - sig) * np.where(forward, 0.25, 0.75) + sig * 0.5
-    return F, x_cp, sig
+    x_cp = (1.0 - sig) * (0.75 - 0.5 * forward) + sig * 0.5  # ¼ forward, ¾ from the back
+    return f_c, f_n, x_cp, sig
 
 
 def added_mass_forces(W, e_c, n, accel_n, omega_p, mass):

@@ -280,6 +280,43 @@ def plate_stiffness(params: dict[str, float], water: "Water", chord, width) -> n
     return 4.0 * D * np.asarray(width) / np.asarray(chord)
 
 
+def plate_deflection(at, moment, stiffness, phi, plate_modulus: float):
+    """The tip strips' chordwise deflection φ [rad] with k φ = M(φ) (the module's text), by the
+    secant method from the fixed-point step φ1 = M(0) / k; each strip stops on its own step
+    (|step| ≤ :data:`FLEX_TOLERANCE`), so a sample's result does not depend on its batch.
+
+    Args: ``at(φ)`` the strips' state at φ, ``moment(state)`` its moment M [N m] about the
+    leading edge (nose-up), ``stiffness`` k [N m/rad] broadcast against φ, ``phi`` the start
+    (zeros), ``plate_modulus`` [Pa] for the message. Returns (φ, ``at(φ)``). Raises
+    FinValueError when it does not converge in :data:`FLEX_ITERATIONS` (the plate diverges)."""
+    kk = stiffness
+    state = at(phi)
+    g_old = -moment(state)  # g(φ) = k φ − M(φ) at φ = 0
+    phi_old = phi
+    phi = -g_old / kk
+    done = np.zeros(phi.shape, dtype=bool)
+    for _ in range(FLEX_ITERATIONS):
+        state = at(phi)
+        g = kk * phi - moment(state)
+        dg = g - g_old
+        ok = np.abs(dg) > 1e-300
+        if ok.all():  # the same values without the masks' cost
+            step = g * (phi - phi_old) / dg
+        else:
+            step = np.where(ok, g * (phi - phi_old) / np.where(ok, dg, 1.0), g / kk)
+        done |= np.abs(step) <= FLEX_TOLERANCE
+        if done.all():
+            return phi, state
+        phi_old, g_old = phi, g
+        phi = np.where(done, phi, phi - step)
+    worst = float(np.abs(np.where(done, 0.0, step)).max()) if step.size else 0.0
+    raise FinValueError(
+        f"the tip plate's deflection does not converge (largest step "
+        f"{worst:.3g} rad after {FLEX_ITERATIONS} iterations): the plate "
+        f"(plate_modulus = {plate_modulus:g} Pa) is too soft for these loads; "
+        f"stiffen it or use tip='rigid'")
+
+
 def fin_aspect_ratio(params: dict[str, float]) -> float:
     """2 b² / S of the fin at rest: b from the motor axis to the tip, S the tip plate's and the
     skin's area (l0 × L1); the fin is one half of a wing whose other half is the other fin."""
@@ -492,36 +529,12 @@ class Hydro:
             F, x_cp, _ = self._kernel(flow - vel, ec, nn, s, c, A, omega_p, lag)
             return F, x_cp, ec, nn, pm
 
-        F, x_cp, ec, nn, pm = at(phi)
         if self.flexible:
-            # k φ = M(φ) by the secant method from the fixed-point step φ1 = M(0) / k
-            kk = self.strip_stiffness[None]
-
-            def moment_of(F, x_cp, nn):
-                return -x_cp * c * np.einsum("nsk,nsk->ns", F, nn)
-
-            g_old = -moment_of(F, x_cp, nn)  # g(φ) = k φ − M(φ) at φ = 0
-            phi_old = phi
-            phi = -g_old / kk
-            done = np.zeros(phi.shape, dtype=bool)  # a strip stops on its own step (so a
-            for _ in range(FLEX_ITERATIONS):         # sample's result does not depend on the batch)
-                F, x_cp, ec, nn, pm = at(phi)
-                g = kk * phi - moment_of(F, x_cp, nn)
-                dg = g - g_old
-                ok = np.abs(dg) > 1e-300
-                step = np.where(ok, g * (phi - phi_old) / np.where(ok, dg, 1.0), g / kk)
-                done |= np.abs(step) <= FLEX_TOLERANCE
-                worst = float(np.abs(np.where(done, 0.0, step)).max()) if step.size else 0.0
-                if done.all():
-                    break
-                phi_old, g_old = phi, g
-                phi = np.where(done, phi, phi - step)
-            else:
-                raise FinValueError(
-                    f"the tip plate's deflection does not converge (largest step "
-                    f"{worst:.3g} rad after {FLEX_ITERATIONS} iterations): the plate "
-                    f"(plate_modulus = {wat.plate_modulus:g} Pa) is too soft for these loads; "
-                    f"stiffen it or use tip='rigid'")
+            phi, (F, x_cp, ec, nn, pm) = plate_deflection(
+                at, lambda st: -st[1] * c * np.einsum("nsk,nsk->ns", st[0], st[3]),
+                self.strip_stiffness[None], phi, wat.plate_modulus)
+        else:
+            F, x_cp, ec, nn, pm = at(phi)
         forces = [(F, le + (x_cp * c)[..., None] * ec)]
         if wat.added_mass:
             acc = a0 + _cross(al, pm) + _cross(om, _cross(om, pm))

@@ -36,13 +36,14 @@ moving straight at V = (U, 0, 0), those of ``Water(forward_speed = U)`` (the tes
 from __future__ import annotations
 
 import math
+import threading
 from types import SimpleNamespace
 
 import numpy as np
 import pinocchio as pin
 
 from ..dynamics import blade
-from ..dynamics.hydro import Hydro, Water, _cross
+from ..dynamics.hydro import Hydro, Water, _cross, plate_deflection
 from .water import SIDES, FinLoads, floating_kinematics, setup_swimming_water
 
 _CORNERS = ("O1", "E", "B", "O5")
@@ -80,16 +81,224 @@ class BladeWater:
                                      side=math.copysign(1.0, tip.translation[1]))
         self.skin = water.planform == "tip+skin"
 
+        # -- constant per run, for the fast path (:meth:`loads`) --------------------------------
+        # the tip plate: the canonical (side > 0) fin's strips; the other fin's twist,
+        # acceleration and Jacobian rows are mirrored into it (_MIRROR, its own inverse)
+        self._tip_ids = [self.frames[s]["tip"] for s in SIDES]
+        self._skin_ids = [self.frames[s][n] for s in SIDES for n in _CORNERS]
+        self._flip = np.array([_MIRROR if self.hydro[s].side < 0 else np.ones(6) for s in SIDES])
+        canon = self.hydro[SIDES[0]] if self.hydro[SIDES[0]].side > 0 else self.hydro[SIDES[1]]
+        self._canon = canon
+        S = water.strips
+        lx, ly, hc = canon.strip_le[:, 0], canon.strip_le[:, 1], 0.5 * canon.strip_chord
+        # (A, B, k) per strip from the tip's twist (v, ω): A = v_x − ω_z y_le,
+        # B = v_z + ω_x y_le − ω_y x_le, k = ω_y c/2 (see :meth:`_tip_loads`)
+        T = np.zeros((3, S, 6))
+        T[0, :, 0], T[0, :, 5] = 1.0, -ly
+        T[1, :, 2], T[1, :, 3], T[1, :, 4] = 1.0, ly, -lx
+        T[2, :, 4] = hc
+        self._tip_T = T.reshape(3 * S, 6)
+        # a strip's wrench about the origin from (F_x, F_z, c × its normal force's chordwise
+        # moment fraction): (ΣF_x, 0, ΣF_z, Σ y_le F_z, Σ(c x F_n − x_le F_z), −Σ y_le F_x)
+        C = np.zeros((3, S, 6))
+        C[0, :, 0], C[0, :, 5] = 1.0, -ly
+        C[1, :, 2], C[1, :, 3], C[1, :, 4] = 1.0, ly, -lx
+        C[2, :, 4] = canon.strip_chord
+        self._tip_C = C.reshape(3 * S, 6)
+        # (n̂, p × n̂) of a strip's mid-chord p at deflection φ: cos φ G_c + sin φ G_s + G_1
+        self._tip_G = np.zeros((3, S, 6))
+        self._tip_G[0, :, 2], self._tip_G[0, :, 3], self._tip_G[0, :, 4] = 1.0, ly, -lx
+        self._tip_G[1, :, 0], self._tip_G[1, :, 5] = -1.0, ly
+        self._tip_G[2, :, 4] = hc
+        self._kernel_args = dict(
+            density=water.density, slope=canon.slope, aspect_ratio=canon.aspect_ratio,
+            c_n90=water.c_n, c_d0=water.c_d0, stall_angle=water.stall_angle,
+            stall_width=water.stall_width, lift_scale=water.lift_scale, c_rot=water.c_rot)
+        # the skin's strips: corner weights (O1, E, B, O5) of the mid-chord (half the sum of
+        # the leading and trailing edges' points), of the pitch rate's edge difference, and
+        # of a force's shares at the leading side (1 − x) and the trailing side (x)
+        u = (np.arange(S) + 0.5) / S
+        self._u = u[:, None]
+        self._w_mid = 0.5 * np.column_stack([1 - u, u, u, 1 - u])
+        self._w_diff = np.column_stack([1 - u, u, -u, -(1 - u)])
+        z = np.zeros(S)
+        self._w_front = np.column_stack([1 - u, u, z, z])
+        self._w_back = np.column_stack([z, z, u, 1 - u])
+        self._cache = threading.local()
+
     @property
     def data(self) -> pin.Data:
         return self._data.get()
 
     def loads(self, q, v, a, body_velocity, body_acceleration) -> dict[str, FinLoads]:
-        """Both fins' loads (see :class:`~fin_kinematics.swim.water.FinWater`)."""
+        """Both fins' loads (see :class:`~fin_kinematics.swim.water.FinWater`): the fast path,
+        the same equations as :meth:`reference_loads` written on each strip's components in its
+        own axes (ê_c, n̂), both fins and all strips in one batch, and what depends on the fins'
+        configuration alone taken from :meth:`_geometry`."""
+        m, d = floating_kinematics(self, q, v, a, body_velocity, body_acceleration)
+        geo = self._geometry(m, d, q)
+        vel = np.concatenate([np.asarray(body_velocity, dtype=float), v])
+        Q, M = self._tip_loads(m, d, geo, vel)
+        if self.skin:
+            Qs, Ms = self._skin_loads(m, d, geo, vel)
+            Q, M = Q + Qs, M + Ms
+        power = Q @ vel
+        return {side: FinLoads(Q[i, 6:], Q[i, :6], float(power[i]), M[i, :6], M[i, 6:])
+                for i, side in enumerate(SIDES)}
+
+    def reference_loads(self, q, v, a, body_velocity, body_acceleration
+                        ) -> dict[str, FinLoads]:
+        """:meth:`loads` the straightforward way: each force of each strip as a vector at its
+        point, through :meth:`Hydro._tip_blade <fin_kinematics.dynamics.hydro.Hydro>` and
+        :func:`~fin_kinematics.dynamics.blade.strip_forces`, and every velocity from
+        Pinocchio (the check of the fast path)."""
         m, d = floating_kinematics(self, q, v, a, body_velocity, body_acceleration)
         tips = self._tips(m, d)
         skins = self._skins(m, d) if self.skin else None
         return {side: self._fin(m, d, i, side, tips[side], skins) for i, side in enumerate(SIDES)}
+
+    # -- the fast path ----------------------------------------------------------------------------
+    def _geometry(self, m, d, q) -> SimpleNamespace:
+        """What the loads take from the fins' configuration q alone, as linear maps of the
+        velocity (ν, q̇): with the body's pose taken as the world, every frame's placement and
+        Jacobian depends on q only, and every velocity is J (ν, q̇). So a strip's flow
+        components, pitch rate and mid-chord's normal acceleration weights, its forces' maps to
+        the generalized forces, and the skin's added-mass slope are fixed at one q. Kept for
+        the last q of the calling thread: each step's end is evaluated twice at the same q
+        (Heun's stage and the step's end), and the second evaluation reuses them exactly."""
+        c = self._cache
+        if getattr(c, "q", None) is not None and np.array_equal(c.q, q):
+            return c.geo
+        LOCAL, LWA = pin.LOCAL, pin.LOCAL_WORLD_ALIGNED
+        Jt = np.array([pin.getFrameJacobian(m, d, i, LOCAL) for i in self._tip_ids])
+        Jt *= self._flip[:, :, None]
+        S = self.water.strips
+        # the tip's twist (6 rows) and its strips' (A, B, k) (3 S rows) from (ν, q̇)
+        geo = SimpleNamespace(Jt=Jt, Jv=np.concatenate([Jt, self._tip_T @ Jt], axis=1),
+                              tip_out=self._tip_C @ Jt)
+        if self.skin:
+            P = np.array([d.oMf[i].translation for i in self._skin_ids]).reshape(2, 4, 3)
+            J = np.array([pin.getFrameJacobian(m, d, i, LWA)[:3] for i in self._skin_ids]
+                         ).reshape(2, 4, 3, m.nv)
+            u = self._u
+            o1, e, b, o5 = P[:, None, 0], P[:, None, 1], P[:, None, 2], P[:, None, 3]
+            chord_v = ((1 - u) * o5 + u * b) - ((1 - u) * o1 + u * e)
+            chord = np.sqrt((chord_v * chord_v).sum(-1))
+            ec = chord_v / chord[..., None]
+            cr = _cross(0.5 * (e - o1) + 0.5 * (b - o5), chord_v)
+            norm = np.sqrt((cr * cr).sum(-1))
+            nn = cr / norm[..., None]
+            area = norm / S
+            ma = self.water.density * 0.25 * math.pi * chord * area  # ρ π c²/4 × width
+            eJ = np.einsum("nsk,njkv->nsjv", ec, J)  # ê_cᵀ J_j, n̂ᵀ J_j per strip and corner
+            nJ = np.einsum("nsk,njkv->nsjv", nn, J)
+            g = np.einsum("sj,nsjv->nsv", self._w_mid, nJ)  # the mid-chord's n̂ᵀ J
+            # rows: w_n = W·n̂, w_c = W·ê_c (W = −v_mid), the pitch rate (v_le − v_te)·n̂ / c
+            geo.skin_in = np.concatenate([
+                -g, -np.einsum("sj,nsjv->nsv", self._w_mid, eJ),
+                np.einsum("sj,nsjv->nsv", self._w_diff, nJ) / chord[..., None]], axis=1)
+            geo.skin_a = np.einsum("sj,nsk->nsjk", self._w_mid, nn).reshape(2, S, 12)
+            # a force F_c ê_c + F_n n̂ of the leading (trailing) side at the corners
+            geo.skin_out = np.concatenate([
+                np.einsum("sj,nsjv->nsv", w, x) for w in (self._w_front, self._w_back)
+                for x in (eJ, nJ)], axis=1)
+            geo.skin_chord, geo.skin_area, geo.skin_ma = chord, area, ma
+            geo.skin_M = (np.matmul((g * ma[..., None]).transpose(0, 2, 1), g[:, :, :6])
+                          if self.water.added_mass else np.zeros((2, m.nv, 6)))
+        c.q, c.geo = np.array(q, dtype=float), geo
+        return geo
+
+    def _tip_loads(self, m, d, geo, vel):
+        """Both tip plates' generalized forces (2, nv) and added-mass slopes (2, nv, 6), in the
+        canonical plate's axes (the other one mirrored, as in :meth:`_tips`). A strip at
+        deflection φ has ê_c = (−cos φ, 0, −sin φ), n̂ = (−sin φ, 0, cos φ), ŝ = −ŷ in
+        ``compliant_3``'s frame, and its mid-chord p = le + ½ c ê_c moves with
+        v = v₀ + ω × p; the water's velocity W = −v in its chord plane (the ŝ part dropped)
+        then has the components w_c = A cos φ + B sin φ and w_n = A sin φ − B cos φ − k, with
+        A = v₀ₓ − ω_z y_le, B = v₀_z + ω_x y_le − ω_y x_le and k = ω_y c/2 (x_le, y_le: the
+        leading edge; z_le = 0), fixed through the deflection's iteration. Every force lies in
+        the x-z plane: a strip's wrench about the origin is (F, le × F + c x F_n ŷ) for a force
+        F = F_c ê_c + F_n n̂ at chord fraction x (ê_c × n̂ = ŷ)."""
+        LOCAL, wat, canon = pin.LOCAL, self.water, self._canon
+        S = wat.strips
+        lx, ly, c = canon.strip_le[:, 0], canon.strip_le[:, 1], canon.strip_chord
+        area = canon.strip_area
+        x6 = geo.Jv @ vel                                                        # (2, 6 + 3S)
+        tw = x6[:, :6]
+        A, B, k = x6[:, 6:6 + S], x6[:, 6 + S:6 + 2 * S], x6[:, 6 + 2 * S:]
+        omega_p = -tw[:, 4:5]  # about ŝ = −ŷ
+        args = self._kernel_args
+
+        def at(phi):
+            cp, sp = np.cos(phi), np.sin(phi)
+            wn, wc = A * sp - B * cp - k, A * cp + B * sp
+            f_c, f_n, x, _ = blade.strip_components(wn, wc, np.sqrt(wn * wn + wc * wc), c,
+                                                    area, omega_p, **args)
+            return f_c, f_n, x, cp, sp, wc
+
+        phi = np.zeros((2, S))
+        if canon.flexible:
+            phi, st = plate_deflection(at, lambda st: -st[2] * c * st[1],
+                                       canon.strip_stiffness[None], phi, wat.plate_modulus)
+        else:
+            st = at(phi)
+        f_c, f_n, x, cp, sp, wc = st
+        normal, arm = f_n, x * f_n  # the normal force and its chordwise moment / c
+        M = np.zeros((2, m.nv, 6))
+        if wat.added_mass:
+            ac = np.array([pin.getFrameClassicalAcceleration(m, d, i, LOCAL).vector
+                           for i in self._tip_ids])
+            ac *= self._flip
+            Gc, Gs, G1 = self._tip_G
+            G = cp[..., None] * Gc + sp[..., None] * Gs + G1  # (n̂, p × n̂), (2, S, 6)
+            # the mid-chord's acceleration a₀ + α × p + ω × (ω × p) along n̂:
+            # G·(a₀, α) + (n̂·ω)(ω·p) − (n̂·p)|ω|², with n̂·p = −x_le sin φ
+            om = tw[:, 3:]
+            omx, omy, omz = om[:, 0:1], om[:, 1:2], om[:, 2:3]
+            hc = 0.5 * c
+            a_n = ((G @ ac[..., None])[..., 0]
+                   + (omz * cp - omx * sp) * (omx * (lx - hc * cp) + omy * ly - omz * hc * sp)
+                   + (om * om).sum(1)[:, None] * lx * sp)
+            ma = wat.density * canon.strip_mass
+            f_in = -ma * a_n
+            f_cv = ma * omega_p * wc
+            normal = normal + f_in + f_cv
+            arm = arm + 0.5 * f_in + (0.25 + 0.5 * (wc >= 0.0)) * f_cv  # ¾ from the front
+            # the inertial part's slope: Σ m_a g gᵀ, g = Jᵀ (n̂, p × n̂)
+            K = (G * ma[:, None]).transpose(0, 2, 1) @ G
+            M = np.matmul(geo.Jt.transpose(0, 2, 1), K @ geo.Jt[:, :, :6])
+        comp = np.concatenate([-(f_c * cp + normal * sp), normal * cp - f_c * sp, arm], axis=1)
+        return (comp[:, None] @ geo.tip_out)[:, 0], M
+
+    def _skin_loads(self, m, d, geo, vel):
+        """Both skins' generalized forces (2, nv) and added-mass slopes (2, nv, 6), as
+        :meth:`_skins`: a strip's flow components and pitch rate are one product of
+        :meth:`_geometry`'s maps with (ν, q̇); its forces lie along its ê_c and n̂, the part at
+        chord fraction x going (1 − x) to its leading corners and x to its trailing ones, so the
+        generalized forces are one product of the four components (leading and trailing side,
+        along ê_c and n̂) with their maps."""
+        LWA, wat = pin.LOCAL_WORLD_ALIGNED, self.water
+        S = wat.strips
+        x3 = geo.skin_in @ vel                                                   # (2, 3S)
+        wn, wc, omega_p = x3[:, :S], x3[:, S:2 * S], x3[:, 2 * S:]
+        f_c, f_n, x, _ = blade.strip_components(
+            wn, wc, np.sqrt(wn * wn + wc * wc), geo.skin_chord, geo.skin_area, omega_p,
+            **self._kernel_args)
+        back_c, back_n = x * f_c, x * f_n  # the trailing side's shares
+        front_n = f_n - back_n
+        if wat.added_mass:
+            acc = np.array([pin.getFrameClassicalAcceleration(m, d, i, LWA).linear
+                            for i in self._skin_ids]).reshape(2, 12, 1)
+            ma = geo.skin_ma
+            f_in = -ma * (geo.skin_a @ acc)[..., 0]
+            f_cv = ma * omega_p * wc
+            x_cv = np.where(wc >= 0.0, 0.75, 0.25)
+            back_n = back_n + 0.5 * f_in + x_cv * f_cv
+            front_n = front_n + 0.5 * f_in + (1 - x_cv) * f_cv
+        comp = np.concatenate([f_c - back_c, front_n, back_c, back_n], axis=1)  # (2, 4S)
+        return (comp[:, None] @ geo.skin_out)[:, 0], geo.skin_M
+
+    # -- the reference path -----------------------------------------------------------------------
 
     def _tips(self, m, d):
         """Both tip plates' strips at once: the left fin's :meth:`Hydro._tip_blade` on two
