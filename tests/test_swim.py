@@ -156,6 +156,66 @@ def test_fin_loads_virtual_work_added_mass_and_mirror(water, fins):
     assert abs(L["left"].wrench[2]) > 1e-3
 
 
+_FIELDS = ("joint", "wrench", "added_mass", "joint_added_mass")
+
+
+def _same_loads(a, b, rel=1e-10):
+    """Both fins' FinLoads alike to ``rel`` of each array's largest entry."""
+    for side in ("left", "right"):
+        for f in _FIELDS:
+            x, y = getattr(a[side], f), getattr(b[side], f)
+            assert np.abs(x - y).max() <= rel * np.abs(y).max(), (side, f)
+        assert a[side].power == pytest.approx(b[side].power, rel=rel)
+
+
+@pytest.mark.parametrize("choice", [{}, {"tip": "rigid"}, {"added_mass": False},
+                                    {"planform": "tip"}])
+def test_blade_water_fast_path_is_its_reference_path(robot, fins, choice):
+    """BladeWater.loads (strip components in their own axes, maps fixed per configuration and
+    reused at the same q) against reference_loads (each force as a vector at its point)."""
+    water = BladeWater(robot, Water(**choice))
+    rng = np.random.default_rng(11)
+    for i in (0, 3, 3, 11, 3, 20, 27):  # a configuration again, after others and in a row
+        q, v, a = fins.q[i], fins.v[i], fins.a[i]
+        nu, nd = rng.normal(scale=0.3, size=6), rng.normal(scale=2.0, size=6)
+        _same_loads(water.loads(q, v, a, nu, nd), water.reference_loads(q, v, a, nu, nd))
+    # a soft plate bends further and takes more secant steps: still the same loads
+    soft = BladeWater(robot, Water(plate_modulus=2e8, **choice))
+    q, v, a = fins.q[7], fins.v[7], fins.a[7]
+    nu = np.array([0.3, 0.05, -0.1, 0.4, -0.3, 0.2])
+    _same_loads(soft.loads(q, v, a, nu, np.zeros(6)),
+                soft.reference_loads(q, v, a, nu, np.zeros(6)))
+
+
+class _ReferenceWater:
+    """A BladeWater answering through its reference path."""
+
+    def __init__(self, water):
+        self.model, self.water, self._w = water.model, water.water, water
+
+    def loads(self, *args):
+        return self._w.reference_loads(*args)
+
+
+def test_a_swim_on_the_fast_blade_water_is_the_reference_paths(robot):
+    """A short run at the benchmark's step (Heun's stage and step end at one configuration)
+    with the fast path and with the reference path: the same trajectory and torques."""
+    water = BladeWater(robot)
+    gait = Gait(cpg_cycles(1.0, math.radians(60), math.radians(25), 1, 500), k=0.4)
+    fast = Swimmer(robot, water).run(gait, 0.1, 500.0)
+    ref = Swimmer(robot, _ReferenceWater(water)).run(gait, 0.1, 500.0)
+    assert np.abs(fast.velocity).max() > 1e-3  # it moves
+    for name in ("position", "orientation", "velocity", "acceleration", "water_power",
+                 "servo_power", "kinetic"):
+        x, y = getattr(fast, name), getattr(ref, name)
+        assert np.abs(x - y).max() <= 1e-10 * np.abs(y).max(), name
+    for side in ("left", "right"):
+        assert np.abs(fast.tau[side] - ref.tau[side]).max() <= \
+            1e-10 * np.abs(ref.tau[side]).max()
+        assert np.abs(fast.fin_wrench[side] - ref.fin_wrench[side]).max() <= \
+            1e-10 * np.abs(ref.fin_wrench[side]).max()
+
+
 # -- swimming ----------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def swimmer(robot, water):

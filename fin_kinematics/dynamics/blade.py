@@ -104,7 +104,7 @@ def separated_share(sin_alpha, stall_angle: float = STALL_ANGLE,
                     stall_width: float = STALL_WIDTH):
     """σ ∈ (0, 1): the share of separated flow at the flow-to-chord angle arcsin |sin α|."""
     ae = np.arcsin(np.minimum(np.abs(sin_alpha), 1.0))
-    return 1.0 / (1.0 + np.exp(-(ae - stall_angle) / stall_width))
+    return 1.0 / (1.0 + np.exp((stall_angle - ae) / stall_width))
 
 
 def coefficients(sin_a, cos_a, *, slope: float, aspect_ratio: float, c_n90: float,
@@ -115,10 +115,12 @@ def coefficients(sin_a, cos_a, *, slope: float, aspect_ratio: float, c_n90: floa
     across it, −C_D0 sin α cos α, so that C_L L̂ + C_D Ŵ is the whole force over ½ ρ A V²).
     ``lift_scale`` multiplies the attached circulation (a stand-in for the wake's lag)."""
     sig = separated_share(sin_a, stall_angle, stall_width)
-    cl_att = lift_scale * slope * sin_a * cos_a
-    cl = (1.0 - sig) * cl_att + sig * c_n90 * sin_a * cos_a - c_d0 * sin_a * cos_a
-    cd = c_d0 * cos_a ** 2 + (1.0 - sig) * cl_att ** 2 / (math.pi * aspect_ratio) \
-        + sig * c_n90 * sin_a ** 2
+    attached, separated = 1.0 - sig, sig * c_n90
+    sc = sin_a * cos_a
+    cl_att = (lift_scale * slope) * sc
+    cl = attached * cl_att + (separated - c_d0) * sc
+    cd = c_d0 * (cos_a * cos_a) + attached * (cl_att * cl_att) * (1.0 / (math.pi * aspect_ratio)) \
+        + separated * (sin_a * sin_a)
     return cl, cd, sig
 
 
@@ -212,10 +214,10 @@ def strip_components(w_n, w_c, speed, chord, area, omega_p, *, density: float, s
     cl, cd, sig = coefficients(sin_a, cos_a, slope=slope, aspect_ratio=aspect_ratio,
                                c_n90=c_n90, c_d0=c_d0, stall_angle=stall_angle,
                                stall_width=stall_width, lift_scale=lift_scale)
-    q = 0.5 * density * area * speed * speed
+    q = (0.5 * density) * area * (speed * speed)
     f_c = q * (cd * cos_a - cl * sin_a)
     forward = cos_a >= 0.0  # the flow meets the leading edge
-    rot = c_rot * density * w_c * chord * area * omega_p
+    rot = (c_rot * density) * w_c * chord * area * omega_p
     if lag is not None:
         rot = lag(rot)
     f_n = q * (cl * cos_a + cd * sin_a) + rot

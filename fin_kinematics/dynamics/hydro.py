@@ -280,17 +280,18 @@ def plate_stiffness(params: dict[str, float], water: "Water", chord, width) -> n
     return 4.0 * D * np.asarray(width) / np.asarray(chord)
 
 
-def plate_deflection(at, moment, stiffness, phi, plate_modulus: float):
+def plate_deflection(at, moment, stiffness, phi, plate_modulus: float, state=None):
     """The tip strips' chordwise deflection φ [rad] with k φ = M(φ) (the module's text), by the
     secant method from the fixed-point step φ1 = M(0) / k; each strip stops on its own step
     (|step| ≤ :data:`FLEX_TOLERANCE`), so a sample's result does not depend on its batch.
 
     Args: ``at(φ)`` the strips' state at φ, ``moment(state)`` its moment M [N m] about the
     leading edge (nose-up), ``stiffness`` k [N m/rad] broadcast against φ, ``phi`` the start
-    (zeros), ``plate_modulus`` [Pa] for the message. Returns (φ, ``at(φ)``). Raises
+    (zeros), ``plate_modulus`` [Pa] for the message, ``state``: ``at(phi)`` if known.
+    Returns (φ, ``at(φ)``). Raises
     FinValueError when it does not converge in :data:`FLEX_ITERATIONS` (the plate diverges)."""
     kk = stiffness
-    state = at(phi)
+    state = at(phi) if state is None else state
     g_old = -moment(state)  # g(φ) = k φ − M(φ) at φ = 0
     phi_old = phi
     phi = -g_old / kk

@@ -118,12 +118,17 @@ class BladeWater:
         # the leading and trailing edges' points), of the pitch rate's edge difference, and
         # of a force's shares at the leading side (1 − x) and the trailing side (x)
         u = (np.arange(S) + 0.5) / S
-        self._u = u[:, None]
-        self._w_mid = 0.5 * np.column_stack([1 - u, u, u, 1 - u])
-        self._w_diff = np.column_stack([1 - u, u, -u, -(1 - u)])
+        # a strip's chord te − le = (1 − u)(O5 − O1) + u (B − E), the skin's span
+        # ½ (E − O1) + ½ (B − O5), as weights on the corners (O1, E, B, O5)
+        self._w_chord = np.column_stack([-(1 - u), -u, u, 1 - u])
+        self._w_span = np.array([-0.5, 0.5, 0.5, -0.5])
+        mid = 0.5 * np.column_stack([1 - u, u, u, 1 - u])
         z = np.zeros(S)
-        self._w_front = np.column_stack([1 - u, u, z, z])
-        self._w_back = np.column_stack([z, z, u, 1 - u])
+        front, back = np.column_stack([1 - u, u, z, z]), np.column_stack([z, z, u, 1 - u])
+        # (S, 4) each, for the rows of _geometry's maps: w_n, w_c (W = −v_mid), the pitch
+        # rate's v_le − v_te, and a force's leading side along ê_c, n̂, its trailing side
+        self._skin_w = np.stack([-mid, -mid, np.column_stack([1 - u, u, -u, -(1 - u)]),
+                                 front, front, back, back])[None, :, :, :, None]
         self._cache = threading.local()
 
     @property
@@ -138,9 +143,21 @@ class BladeWater:
         m, d = floating_kinematics(self, q, v, a, body_velocity, body_acceleration)
         geo = self._geometry(m, d, q)
         vel = np.concatenate([np.asarray(body_velocity, dtype=float), v])
-        Q, M = self._tip_loads(m, d, geo, vel)
+        S = self.water.strips
+        x = geo.inputs @ vel  # (2, 6 + 3S [+ 3S]): tip twist, its (A, B, k), the skin's flow
+        tw, A, B, k = x[:, :6], x[:, 6:6 + S], x[:, 6 + S:6 + 2 * S], x[:, 6 + 2 * S:6 + 3 * S]
+        # the first pass, both fins' tip plates flat (φ = 0: w_n = −B − k, w_c = A) and their
+        # skins' strips in one batch
+        wn, wc, omega_p = -B - k, A, np.broadcast_to(-tw[:, 4:5], (2, S))  # about ŝ = −ŷ
         if self.skin:
-            Qs, Ms = self._skin_loads(m, d, geo, vel)
+            wn, wc, omega_p = (np.concatenate([t, x[:, 6 + i * S:6 + (i + 1) * S]], axis=1)
+                               for i, t in ((3, wn), (4, wc), (5, omega_p)))
+        first = blade.strip_components(wn, wc, np.sqrt(wn * wn + wc * wc), geo.chord,
+                                       geo.area, omega_p, **self._kernel_args)[:3]
+        Q, M = self._tip_loads(m, d, geo, tw, A, B, k, [f[:, :S] for f in first])
+        if self.skin:
+            Qs, Ms = self._skin_loads(m, d, geo, wc[:, S:], omega_p[:, S:],
+                                      *(f[:, S:] for f in first))
             Q, M = Q + Qs, M + Ms
         power = Q @ vel
         return {side: FinLoads(Q[i, 6:], Q[i, :6], float(power[i]), M[i, :6], M[i, 6:])
@@ -174,41 +191,41 @@ class BladeWater:
         Jt *= self._flip[:, :, None]
         S = self.water.strips
         # the tip's twist (6 rows) and its strips' (A, B, k) (3 S rows) from (ν, q̇)
-        geo = SimpleNamespace(Jt=Jt, Jv=np.concatenate([Jt, self._tip_T @ Jt], axis=1),
-                              tip_out=self._tip_C @ Jt)
+        canon = self._canon
+        geo = SimpleNamespace(Jt=Jt, inputs=np.concatenate([Jt, self._tip_T @ Jt], axis=1),
+                              tip_out=self._tip_C @ Jt,
+                              chord=np.broadcast_to(canon.strip_chord, (2, S)),
+                              area=np.broadcast_to(canon.strip_area, (2, S)))
         if self.skin:
             P = np.array([d.oMf[i].translation for i in self._skin_ids]).reshape(2, 4, 3)
-            J = np.array([pin.getFrameJacobian(m, d, i, LWA)[:3] for i in self._skin_ids]
-                         ).reshape(2, 4, 3, m.nv)
-            u = self._u
-            o1, e, b, o5 = P[:, None, 0], P[:, None, 1], P[:, None, 2], P[:, None, 3]
-            chord_v = ((1 - u) * o5 + u * b) - ((1 - u) * o1 + u * e)
+            J = np.array([pin.getFrameJacobian(m, d, i, LWA)[:3] for i in self._skin_ids])
+            chord_v = self._w_chord @ P  # te − le
             chord = np.sqrt((chord_v * chord_v).sum(-1))
             ec = chord_v / chord[..., None]
-            cr = _cross(0.5 * (e - o1) + 0.5 * (b - o5), chord_v)
+            cr = _cross((self._w_span @ P)[:, None], chord_v)
             norm = np.sqrt((cr * cr).sum(-1))
             nn = cr / norm[..., None]
             area = norm / S
             ma = self.water.density * 0.25 * math.pi * chord * area  # ρ π c²/4 × width
-            eJ = np.einsum("nsk,njkv->nsjv", ec, J)  # ê_cᵀ J_j, n̂ᵀ J_j per strip and corner
-            nJ = np.einsum("nsk,njkv->nsjv", nn, J)
-            g = np.einsum("sj,nsjv->nsv", self._w_mid, nJ)  # the mid-chord's n̂ᵀ J
-            # rows: w_n = W·n̂, w_c = W·ê_c (W = −v_mid), the pitch rate (v_le − v_te)·n̂ / c
-            geo.skin_in = np.concatenate([
-                -g, -np.einsum("sj,nsjv->nsv", self._w_mid, eJ),
-                np.einsum("sj,nsjv->nsv", self._w_diff, nJ) / chord[..., None]], axis=1)
-            geo.skin_a = np.einsum("sj,nsk->nsjk", self._w_mid, nn).reshape(2, S, 12)
-            # a force F_c ê_c + F_n n̂ of the leading (trailing) side at the corners
-            geo.skin_out = np.concatenate([
-                np.einsum("sj,nsjv->nsv", w, x) for w in (self._w_front, self._w_back)
-                for x in (eJ, nJ)], axis=1)
-            geo.skin_chord, geo.skin_area, geo.skin_ma = chord, area, ma
+            # per strip and corner (O1, E, B, O5) a weight times one of the strip's unit
+            # vectors (n̂, ê_c, n̂; ê_c, n̂, ê_c, n̂) give the maps' rows in one product with J
+            vec = np.stack([nn, ec, nn, ec, nn, ec, nn], axis=1)[:, :, :, None, :]
+            w = (self._skin_w * vec).reshape(2, 7 * S, 12)
+            rows = w @ J.reshape(2, 12, m.nv)
+            rows[:, 2 * S:3 * S] /= chord[..., None]
+            geo.inputs = np.concatenate([geo.inputs, rows[:, :3 * S]], axis=1)
+            geo.skin_out = rows[:, 3 * S:]
+            geo.skin_a = -w[:, :S]  # the mid-chord's n̂ᵀ on the corners' accelerations
+            g = -rows[:, :S]  # the mid-chord's n̂ᵀ J
+            geo.chord = np.concatenate([geo.chord, chord], axis=1)
+            geo.area = np.concatenate([geo.area, area], axis=1)
+            geo.skin_ma = ma
             geo.skin_M = (np.matmul((g * ma[..., None]).transpose(0, 2, 1), g[:, :, :6])
                           if self.water.added_mass else np.zeros((2, m.nv, 6)))
         c.q, c.geo = np.array(q, dtype=float), geo
         return geo
 
-    def _tip_loads(self, m, d, geo, vel):
+    def _tip_loads(self, m, d, geo, tw, A, B, k, flat):
         """Both tip plates' generalized forces (2, nv) and added-mass slopes (2, nv, 6), in the
         canonical plate's axes (the other one mirrored, as in :meth:`_tips`). A strip at
         deflection φ has ê_c = (−cos φ, 0, −sin φ), n̂ = (−sin φ, 0, cos φ), ŝ = −ŷ in
@@ -218,14 +235,12 @@ class BladeWater:
         A = v₀ₓ − ω_z y_le, B = v₀_z + ω_x y_le − ω_y x_le and k = ω_y c/2 (x_le, y_le: the
         leading edge; z_le = 0), fixed through the deflection's iteration. Every force lies in
         the x-z plane: a strip's wrench about the origin is (F, le × F + c x F_n ŷ) for a force
-        F = F_c ê_c + F_n n̂ at chord fraction x (ê_c × n̂ = ŷ)."""
+        F = F_c ê_c + F_n n̂ at chord fraction x (ê_c × n̂ = ŷ). ``tw``: the twists (2, 6) [m/s,
+        rad/s]; ``flat``: the strips' (F_c, F_n, x) at φ = 0."""
         LOCAL, wat, canon = pin.LOCAL, self.water, self._canon
         S = wat.strips
         lx, ly, c = canon.strip_le[:, 0], canon.strip_le[:, 1], canon.strip_chord
         area = canon.strip_area
-        x6 = geo.Jv @ vel                                                        # (2, 6 + 3S)
-        tw = x6[:, :6]
-        A, B, k = x6[:, 6:6 + S], x6[:, 6 + S:6 + 2 * S], x6[:, 6 + 2 * S:]
         omega_p = -tw[:, 4:5]  # about ŝ = −ŷ
         args = self._kernel_args
 
@@ -237,11 +252,11 @@ class BladeWater:
             return f_c, f_n, x, cp, sp, wc
 
         phi = np.zeros((2, S))
+        st = (*flat, np.ones((2, S)), phi, A)  # at(0)
         if canon.flexible:
             phi, st = plate_deflection(at, lambda st: -st[2] * c * st[1],
-                                       canon.strip_stiffness[None], phi, wat.plate_modulus)
-        else:
-            st = at(phi)
+                                       canon.strip_stiffness[None], phi, wat.plate_modulus,
+                                       state=st)
         f_c, f_n, x, cp, sp, wc = st
         normal, arm = f_n, x * f_n  # the normal force and its chordwise moment / c
         M = np.zeros((2, m.nv, 6))
@@ -270,20 +285,15 @@ class BladeWater:
         comp = np.concatenate([-(f_c * cp + normal * sp), normal * cp - f_c * sp, arm], axis=1)
         return (comp[:, None] @ geo.tip_out)[:, 0], M
 
-    def _skin_loads(self, m, d, geo, vel):
+    def _skin_loads(self, m, d, geo, wc, omega_p, f_c, f_n, x):
         """Both skins' generalized forces (2, nv) and added-mass slopes (2, nv, 6), as
-        :meth:`_skins`: a strip's flow components and pitch rate are one product of
-        :meth:`_geometry`'s maps with (ν, q̇); its forces lie along its ê_c and n̂, the part at
-        chord fraction x going (1 − x) to its leading corners and x to its trailing ones, so the
-        generalized forces are one product of the four components (leading and trailing side,
-        along ê_c and n̂) with their maps."""
+        :meth:`_skins`, from their strips' w_c, pitch rates and circulatory (F_c, F_n, x)
+        (:meth:`loads`: a strip's flow components and pitch rate are one product of
+        :meth:`_geometry`'s maps with (ν, q̇)). A strip's forces lie along its ê_c and n̂, the
+        part at chord fraction x going (1 − x) to its leading corners and x to its trailing
+        ones, so the generalized forces are one product of the four components (leading and
+        trailing side, along ê_c and n̂) with their maps."""
         LWA, wat = pin.LOCAL_WORLD_ALIGNED, self.water
-        S = wat.strips
-        x3 = geo.skin_in @ vel                                                   # (2, 3S)
-        wn, wc, omega_p = x3[:, :S], x3[:, S:2 * S], x3[:, 2 * S:]
-        f_c, f_n, x, _ = blade.strip_components(
-            wn, wc, np.sqrt(wn * wn + wc * wc), geo.skin_chord, geo.skin_area, omega_p,
-            **self._kernel_args)
         back_c, back_n = x * f_c, x * f_n  # the trailing side's shares
         front_n = f_n - back_n
         if wat.added_mass:

@@ -54,8 +54,8 @@ class MujocoSwimmer(Swimmer):
                               int(mm.jnt_qposadr[jid]), int(mm.jnt_dofadr[jid])))
         self._M = np.zeros((mm.nv, mm.nv))
 
-    def _evaluate(self, pose, nu, qf, vf, af, S, rates):
-        nd_pin, out = super()._evaluate(pose, nu, qf, vf, af, S, rates)
+    def _evaluate(self, pose, nu, qf, vf, af, S, rates, record=True):
+        nd_pin, out = super()._evaluate(pose, nu, qf, vf, af, S, rates, record)
         mj, mm, d = self._mj, self.mj_model, self.mj_data
         R = pose.rotation
         V, W = nu[:3], nu[3:]
@@ -88,5 +88,4 @@ class MujocoSwimmer(Swimmer):
             F = F + L.wrench
             A = A + L.added_mass
         nd = np.linalg.solve(A, F - T.T @ rest)
-        out = dict(out, mujoco_minus_pinocchio=nd - nd_pin)
-        return nd, out
+        return nd, (dict(out, mujoco_minus_pinocchio=nd - nd_pin) if record else None)

@@ -153,6 +153,10 @@ class Hull:
         self._coeff["added"] = (ellipsoid_added_mass(self.half_length, self.half_width,
                                                      self.half_height, self.density)
                                 if self.added_mass else np.zeros(6))
+        # what the per-step methods use: −(drag, spin) as one array, the added mass as floats
+        # (a swimming run calls them at every step: 6-vectors cost less as Python floats)
+        self._coeff["drag6"] = -np.concatenate([self._coeff["drag"], self._coeff["spin"]])
+        self._coeff["added_f"] = self._coeff["added"].tolist()
 
     @classmethod
     def from_parameters(cls, params: dict[str, float], **kwargs) -> "Hull":
@@ -183,29 +187,32 @@ class Hull:
     def drag(self, nu: np.ndarray) -> np.ndarray:
         """The quadratic drag wrench (force, moment about the hull's centre), body axes."""
         nu = np.asarray(nu, dtype=float)
-        V, W = nu[:3], nu[3:]
-        return np.concatenate([-self._coeff["drag"] * np.abs(V) * V,
-                               -self._coeff["spin"] * np.abs(W) * W])
+        return self._coeff["drag6"] * np.abs(nu) * nu
 
     def added_mass_coriolis(self, nu: np.ndarray) -> np.ndarray:
         """C_A(ν) ν (6,): Kirchhoff's velocity terms of the added mass (the fluid's wrench is
         −M_A ν̇ − C_A(ν) ν)."""
-        m = self._coeff["added"]
-        V, W = nu[:3], nu[3:]
-        P, L = m[:3] * V, m[3:] * W
-        return np.concatenate([_cross3(W, P), _cross3(W, L) + _cross3(V, P)])
+        m1, m2, m3, m4, m5, m6 = self._coeff["added_f"]
+        u, v, w, p, q, r = np.asarray(nu, dtype=float).tolist()
+        P1, P2, P3, L1, L2, L3 = m1 * u, m2 * v, m3 * w, m4 * p, m5 * q, m6 * r
+        # Ω × P, Ω × L + V × P
+        return np.array([q * P3 - r * P2, r * P1 - p * P3, p * P2 - q * P1,
+                         (q * L3 - r * L2) + (v * P3 - w * P2),
+                         (r * L1 - p * L3) + (w * P1 - u * P3),
+                         (p * L2 - q * L1) + (u * P2 - v * P1)])
 
     def added_mass_energy(self, nu: np.ndarray) -> float:
         """½ νᵀ M_A ν [J]: the kinetic energy the hull gives the water."""
-        return 0.5 * float(np.sum(self._coeff["added"] * nu * nu))
+        return 0.5 * sum(m * x * x for m, x in zip(self._coeff["added_f"],
+                                                   np.asarray(nu, dtype=float).tolist()))
 
     def gravity_wrench(self, R: np.ndarray) -> np.ndarray:
         """Weight at the origin and buoyancy at (0, 0, offset) [N, N m], body axes, for the body's
         orientation R (body to world)."""
-        up = R[2]  # world z in body axes: R^T e_z
-        f = (self.buoyancy - self.weight) * up
-        r_b = np.array([0.0, 0.0, self.buoyancy_offset])
-        return np.concatenate([f, _cross3(r_b, self.buoyancy * up)])
+        ux, uy, uz = np.asarray(R, dtype=float)[2].tolist()  # world z in body axes: R^T e_z
+        e, B, h = self.buoyancy - self.weight, self.buoyancy, self.buoyancy_offset
+        # r_B × B up with r_B = (0, 0, h)
+        return np.array([e * ux, e * uy, e * uz, -(h * (B * uy)), h * (B * ux), 0.0])
 
     def potential(self, p: np.ndarray, R: np.ndarray) -> float:
         """W z_G − B z_B [J] at the body's position p and orientation R (world)."""

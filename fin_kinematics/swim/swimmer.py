@@ -136,9 +136,9 @@ class Swimmer:
         self._lower6 = np.tril_indices(6, -1)
 
     # -- one evaluation ---------------------------------------------------------------------------
-    def _evaluate(self, pose: pin.SE3, nu: np.ndarray, qf, vf, af, S, rates):
+    def _evaluate(self, pose: pin.SE3, nu: np.ndarray, qf, vf, af, S, rates, record=True):
         """ν̇ and what the run records, at the body's pose and twist with the fins at (qf, vf,
-        af)."""
+        af); ν̇ alone (and None) with ``record`` False (Heun's stage: the same ν̇)."""
         ff, d, hull = self.floating, self.data, self.hull
         q = np.concatenate([pin.SE3ToXYZQUAT(pose), qf])
         v = np.concatenate([nu, vf])
@@ -147,29 +147,28 @@ class Swimmer:
         Mbb = M[:6, :6].copy()
         Mbb[self._lower6] = Mbb.T[self._lower6]
         Mjb = M[:6, 6:].T
-        kinetic = pin.computeKineticEnergy(ff, d, q, v)
         r = pin.rnea(ff, d, q, v, a)
         loads = self.water.loads(qf, vf, af, nu, np.zeros(6))
+        L = [loads[s] for s in SIDES]
         R = pose.rotation
         drag = hull.drag(nu)
-        rhs = -r[:6] + drag - hull.added_mass_coriolis(nu) + hull.gravity_wrench(R)
-        Mt = Mbb + hull.added_mass_matrix
-        for L in loads.values():
-            rhs = rhs + L.wrench
-            Mt = Mt + L.added_mass
-        nd = np.linalg.solve(Mt, rhs)
+        rhs = -r[:6] + drag - hull.added_mass_coriolis(nu) + hull.gravity_wrench(R) \
+            + (L[0].wrench + L[1].wrench)
+        Mfins = L[0].added_mass + L[1].added_mass
+        nd = np.linalg.solve(Mbb + hull.added_mass_matrix + Mfins, rhs)
+        if not record:
+            return nd, None
+        kinetic = pin.computeKineticEnergy(ff, d, q, v)
         psi = qf[self._spring_iq]
-        spring = np.zeros(self.model.nv)
-        spring[self._spring_iv] = -self._spring_k * psi
-        tj = r[6:] + Mjb @ nd - spring
-        for L in loads.values():
-            tj = tj - (L.joint - L.joint_added_mass @ nd)
+        # the joints' rows: M_jb ν̇ + (M q̈ + h)_j − Q_w,j (at ν̇) − the springs' −k ψ
+        Mjoint = L[0].joint_added_mass + L[1].joint_added_mass
+        tj = r[6:] - (L[0].joint + L[1].joint) + (Mjb + Mjoint) @ nd
+        tj[self._spring_iv] += self._spring_k * psi
         tau = {s: S[s].T @ tj for s in SIDES}
         return nd, {
             "tau": tau, "servo_power": float(sum(tau[s] @ rates[s] for s in SIDES)),
             # at ν̇: the added mass's share, −(ν · M_bb ν̇ + q̇_j · M_jb ν̇) (power is linear in it)
-            "water_power": float(sum(L.power - nu @ (L.added_mass @ nd)
-                                     - vf @ (L.joint_added_mass @ nd) for L in loads.values())),
+            "water_power": L[0].power + L[1].power - float(nu @ (Mfins @ nd) + vf @ (Mjoint @ nd)),
             "drag_power": float(nu @ drag),
             "fin_wrench": {s: loads[s].wrench - loads[s].added_mass @ nd for s in SIDES},
             "kinetic": float(kinetic) + hull.added_mass_energy(nu),
@@ -204,11 +203,11 @@ class Swimmer:
         vel = np.empty((n, 6))
         acc = np.empty((n, 6))
 
-        def at(i, pose, nu):
+        def at(i, pose, nu, record=True):
             j = fins.row(i)
             S = {s: fins.S[s][j] for s in SIDES}
             rt = {s: fins.rates[s][j] for s in SIDES}
-            nd, out = self._evaluate(pose, nu, fins.q[j], fins.v[j], fins.a[j], S, rt)
+            nd, out = self._evaluate(pose, nu, fins.q[j], fins.v[j], fins.a[j], S, rt, record)
             return nd, out, rt
 
         def record(i, pose, nu, nd, out, rt):
@@ -232,7 +231,7 @@ class Swimmer:
             else:
                 nu1 = nu + h * nd
                 pose1 = pose * pin.exp6(pin.Motion(h * nu))
-                nd1, _, _ = at(i + 1, pose1, nu1)
+                nd1, _, _ = at(i + 1, pose1, nu1, record=False)
                 pose = pose * pin.exp6(pin.Motion(0.5 * h * (nu + nu1)))
                 nu = nu + 0.5 * h * (nd + nd1)
             nd, out, rt = at(i + 1, pose, nu)
