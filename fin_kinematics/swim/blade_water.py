@@ -130,6 +130,8 @@ class BladeWater:
         self._skin_w = np.stack([-mid, -mid, np.column_stack([1 - u, u, -u, -(1 - u)]),
                                  front, front, back, back])[None, :, :, :, None]
         self._cache = threading.local()
+        self._ones, self._flat = np.ones((2, S)), np.zeros((2, S))
+        self._ones.flags.writeable = self._flat.flags.writeable = False
 
     @property
     def data(self) -> pin.Data:
@@ -148,7 +150,7 @@ class BladeWater:
         tw, A, B, k = x[:, :6], x[:, 6:6 + S], x[:, 6 + S:6 + 2 * S], x[:, 6 + 2 * S:6 + 3 * S]
         # the first pass, both fins' tip plates flat (φ = 0: w_n = −B − k, w_c = A) and their
         # skins' strips in one batch
-        wn, wc, omega_p = -B - k, A, np.broadcast_to(-tw[:, 4:5], (2, S))  # about ŝ = −ŷ
+        wn, wc, omega_p = -B - k, A, -tw[:, 4:5] * self._ones  # about ŝ = −ŷ
         if self.skin:
             wn, wc, omega_p = (np.concatenate([t, x[:, 6 + i * S:6 + (i + 1) * S]], axis=1)
                                for i, t in ((3, wn), (4, wc), (5, omega_p)))
@@ -251,8 +253,8 @@ class BladeWater:
                                                     area, omega_p, **args)
             return f_c, f_n, x, cp, sp, wc
 
-        phi = np.zeros((2, S))
-        st = (*flat, np.ones((2, S)), phi, A)  # at(0)
+        phi = self._flat  # φ = 0 (cos φ = 1, sin φ = 0)
+        st = (*flat, self._ones, phi, A)  # at(0)
         if canon.flexible:
             phi, st = plate_deflection(at, lambda st: -st[2] * c * st[1],
                                        canon.strip_stiffness[None], phi, wat.plate_modulus,

@@ -134,6 +134,8 @@ class Swimmer:
         self._spring_iv = np.array([iv for _, iv in self._spring_q])
         self._spring_k = self.spring[self._spring_iv]
         self._lower6 = np.tril_indices(6, -1)
+        self._zero6 = np.zeros(6)
+        self._zero6.flags.writeable = False
 
     # -- one evaluation ---------------------------------------------------------------------------
     def _evaluate(self, pose: pin.SE3, nu: np.ndarray, qf, vf, af, S, rates, record=True):
@@ -142,13 +144,13 @@ class Swimmer:
         ff, d, hull = self.floating, self.data, self.hull
         q = np.concatenate([pin.SE3ToXYZQUAT(pose), qf])
         v = np.concatenate([nu, vf])
-        a = np.concatenate([np.zeros(6), af])
+        a = np.concatenate([self._zero6, af])
         M = pin.crba(ff, d, q)  # its upper triangle
         Mbb = M[:6, :6].copy()
         Mbb[self._lower6] = Mbb.T[self._lower6]
         Mjb = M[:6, 6:].T
         r = pin.rnea(ff, d, q, v, a)
-        loads = self.water.loads(qf, vf, af, nu, np.zeros(6))
+        loads = self.water.loads(qf, vf, af, nu, self._zero6)
         L = [loads[s] for s in SIDES]
         R = pose.rotation
         drag = hull.drag(nu)
