@@ -9,7 +9,8 @@ hull's added mass, drag and buoyancy. Timed apart:
 
 - the gait: both fins' loops solved over one period and their joint rates from the closure;
 - the run: the floating-base integration (two evaluations per step with Heun's method: CRBA,
-  RNEA, both fins' water loads, the hull);
+  RNEA, both fins' water loads, the hull; the stage's without the records, the kinetic energy
+  and the joints' torques);
 - the baseline, in the same run: CRBA and RNEA alone on the floating model at the same steps
   (the multibody's bare cost), and the ratio of the run to it.
 

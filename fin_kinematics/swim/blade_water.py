@@ -31,6 +31,23 @@ are stacked on a leading axis.
 
 With the body held (ν = ν̇ = 0) the loads are :meth:`Hydro.loads`'s at U = 0; with the body
 moving straight at V = (U, 0, 0), those of ``Water(forward_speed = U)`` (the tests check both).
+
+**The fast path** (:meth:`BladeWater.loads`; :meth:`BladeWater.reference_loads` is the
+evaluation above, force by force, kept as its check: the tests hold them equal to 1e-10, strip
+model choices, configurations and a whole run). The same equations, fewer numpy calls:
+
+- every strip works in its own axes (ê_c, n̂): the kernel takes the water's components w_n, w_c
+  (:func:`~fin_kinematics.dynamics.blade.strip_components`) and every force is two numbers
+  along them, so wrenches and corner forces are sums of components times fixed vectors;
+- with the body's pose as the world, placements and Jacobians depend on the fins'
+  configuration q alone and every velocity is J (ν, q̇) (:meth:`BladeWater._geometry`): the
+  skin's strips, the maps from (ν, q̇) to each strip's flow and pitch rate and from its force
+  components to the generalized forces, and the skin's added-mass slope are fixed at one q and
+  reused while q repeats (Heun's stage and the end of its step share the fins' row); the
+  power is the generalized forces' on (ν, q̇) (a virtual-work identity);
+- the tip plate's flow is affine in its deflection's cos φ and sin φ with coefficients fixed
+  by its twist, so each secant step of the plate's bending costs the kernel and a few products;
+  the first pass (the plates flat) and the skins' strips go through the kernel together.
 """
 
 from __future__ import annotations
@@ -114,19 +131,18 @@ class BladeWater:
             density=water.density, slope=canon.slope, aspect_ratio=canon.aspect_ratio,
             c_n90=water.c_n, c_d0=water.c_d0, stall_angle=water.stall_angle,
             stall_width=water.stall_width, lift_scale=water.lift_scale, c_rot=water.c_rot)
-        # the skin's strips: corner weights (O1, E, B, O5) of the mid-chord (half the sum of
-        # the leading and trailing edges' points), of the pitch rate's edge difference, and
-        # of a force's shares at the leading side (1 − x) and the trailing side (x)
+        # the skin's strips, as weights on the corners (O1, E, B, O5): a strip's chord
+        # te − le = (1 − u)(O5 − O1) + u (B − E), the skin's span ½ (E − O1) + ½ (B − O5)
         u = (np.arange(S) + 0.5) / S
-        # a strip's chord te − le = (1 − u)(O5 − O1) + u (B − E), the skin's span
-        # ½ (E − O1) + ½ (B − O5), as weights on the corners (O1, E, B, O5)
         self._w_chord = np.column_stack([-(1 - u), -u, u, 1 - u])
         self._w_span = np.array([-0.5, 0.5, 0.5, -0.5])
         mid = 0.5 * np.column_stack([1 - u, u, u, 1 - u])
         z = np.zeros(S)
         front, back = np.column_stack([1 - u, u, z, z]), np.column_stack([z, z, u, 1 - u])
-        # (S, 4) each, for the rows of _geometry's maps: w_n, w_c (W = −v_mid), the pitch
-        # rate's v_le − v_te, and a force's leading side along ê_c, n̂, its trailing side
+        # (S, 4) each, for the rows of _geometry's maps: the mid-chord (half the leading and
+        # trailing edges' points) for w_n, w_c (W = −v_mid), the edges' difference for the
+        # pitch rate, and a force's shares at the leading side (1 − x: along ê_c, n̂) and at
+        # the trailing side (x: along ê_c, n̂)
         self._skin_w = np.stack([-mid, -mid, np.column_stack([1 - u, u, -u, -(1 - u)]),
                                  front, front, back, back])[None, :, :, :, None]
         self._cache = threading.local()
