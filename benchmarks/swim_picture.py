@@ -1,11 +1,11 @@
-"""The picture of the manta swimming (docs/img/swim.png): the last moment of a turning run.
+"""The picture of the manta swimming (docs/img/swim.png): the last moment of a straight run.
 
-    python benchmarks/swim_picture.py [--out docs/img/swim.png] [--duration 14]
+    python benchmarks/swim_picture.py [--out docs/img/swim.png] [--duration 20]
 
 The default gait of ``fin-kinematics swim`` (the CPG at 0.15 Hz, 60 deg flap, 25 deg pitch, k = 1,
-500 Hz), the right fin at half scale (``--right-scale 0.5``) so the robot turns, for two gait
-periods; the still of its last keyframe (:func:`fin_kinematics.viz.swim_animation.swim_scene`
-with ``at``: the robot there and its whole trail), rendered by headless Chromium at 1200 x 800.
+both fins alike, 500 Hz) for three gait periods from rest; the still of its last keyframe
+(:func:`fin_kinematics.viz.swim_animation.swim_scene` with ``at``: the robot there and its whole
+trail, which rises and falls with the body's heave), rendered by headless Chromium at 1200 x 800.
 """
 
 from __future__ import annotations

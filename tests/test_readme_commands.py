@@ -18,7 +18,9 @@ Exempt, by rule and not by line:
   and tools the pip wheels do not bring; tests/test_ros.py runs the node end to end in a
   loopback-only network namespace instead;
 - commands that name another machine (``--scheduler``): a test sends nothing off this machine;
-  tests/test_search.py runs the search on a local Dask cluster instead.
+  tests/test_search.py runs the search on a local Dask cluster instead;
+- the swimming claims (``swim --claims``): their runs take minutes (rises of 1 m from rest);
+  tests/test_swim_claims.py runs them on a coarse configuration and checks what they write.
 
 A command that needs Chromium is skipped when Chromium is missing, unless FIN_REQUIRE_BROWSER=1 (CI).
 A line "`COMMAND` prints:" followed by a plain block must match what COMMAND prints.
@@ -136,7 +138,8 @@ _unique: dict[str, Command] = {}
 for _c in COMMANDS:
     _unique.setdefault(" ".join(_c.words), _c)  # the same words on two pages: run once
 RUN = [c for c in _unique.values()
-       if not c.installs and not c.serves and not c.ros and "--scheduler" not in c.words]
+       if not c.installs and not c.serves and not c.ros and "--scheduler" not in c.words
+       and not ("swim" in c.words and "--claims" in c.words)]
 SERVE = [c for c in _unique.values() if not c.installs and c.serves]
 
 
