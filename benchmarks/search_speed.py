@@ -20,7 +20,10 @@
    lines fitted through them and what they give at 10^5 candidates.
 
 Timings are the least over the variants or candidates (each a different one): on a shared
-machine the least disturbed by other work; the load average is printed with them.
+machine the least disturbed by other work; the load average is printed with them. The build
+and the candidate are timed both on the wall clock and as this process's CPU time
+(``time.process_time``): the wall time grows when other work holds the cores, the CPU time
+much less, so the two tell a busy machine apart from a slow candidate.
 """
 
 from __future__ import annotations
@@ -49,15 +52,17 @@ from fin_kinematics.search.space import read_space
 XACRO_ARGS = ("l0", "L1", "L2", "L5", "H3", "tip_chord", "ball_mount_angle")
 
 
-def _median_ms(f, items) -> float:
-    """The least time of ``f(item)`` over the items [ms]: on a shared machine the one least
-    disturbed by other work (each item is a different variant, so no call repeats another)."""
-    times = []
+def _least_ms(f, items) -> tuple[float, float]:
+    """The least wall time and the least process CPU time of ``f(item)`` over the items [ms]:
+    on a shared machine the ones least disturbed by other work (each item is a different
+    variant, so no call repeats another)."""
+    wall, cpu = [], []
     for it in items:
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         f(it)
-        times.append(time.perf_counter() - t)
-    return 1e3 * min(times)
+        wall.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    return 1e3 * min(wall), 1e3 * min(cpu)
 
 
 def build_speed(n: int, rng) -> dict:
@@ -80,17 +85,22 @@ def build_speed(n: int, rng) -> dict:
             "render": lambda d: Fin(render_variant(resolve_parameters(d))),
             "cold": cold, "direct": Fin.from_parameters}
     times = {k: [] for k in ways}
+    cpu = {k: [] for k in ways}
     for d in draws:
         for k, f in ways.items():
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             f({key: v * (1 + 1e-6) for key, v in d.items()} if k == "direct" else d)
             times[k].append(time.perf_counter() - t)
+            cpu[k].append(time.process_time() - c)
     best = {k: 1e3 * min(v) for k, v in times.items()}
+    best_cpu = {k: 1e3 * min(v) for k, v in cpu.items()}
     return {"load_ms": best["load"], "render_with_inertials_ms": best["render"],
             "direct_cold_ms": best["cold"], "direct_ms": best["direct"],
             "speedup_vs_load": best["load"] / best["direct"],
             "speedup_vs_load_cold": best["load"] / best["cold"],
-            "speedup_vs_render": best["render"] / best["direct"]}
+            "speedup_vs_render": best["render"] / best["direct"],
+            "load_cpu_ms": best_cpu["load"], "direct_cpu_ms": best_cpu["direct"],
+            "speedup_vs_load_cpu": best_cpu["load"] / best_cpu["direct"]}
 
 
 def candidate_speed(n: int, rng) -> dict:
@@ -117,8 +127,9 @@ def candidate_speed(n: int, rng) -> dict:
         t3 = time.perf_counter()
         for k, dt in zip(parts, (t1 - t0, t2 - t1, t3 - t2)):
             parts[k].append(dt)
-    total = _median_ms(problem.evaluate, [x * (1 + 1e-6) for x in xs[1:]])
-    return {"candidate_ms": total, **{f"{k}_ms": 1e3 * min(v) for k, v in parts.items()}}
+    total, total_cpu = _least_ms(problem.evaluate, [x * (1 + 1e-6) for x in xs[1:]])
+    return {"candidate_ms": total, "candidate_cpu_ms": total_cpu,
+            **{f"{k}_ms": 1e3 * min(v) for k, v in parts.items()}}
 
 
 def _burn(n: int) -> int:
@@ -264,10 +275,13 @@ def main(argv=None) -> int:
           f"{b['render_with_inertials_ms']:.1f} ms, direct {b['direct_ms']:.2f} ms (cold solids "
           f"{b['direct_cold_ms']:.2f} ms): x{b['speedup_vs_load']:.1f} vs fk.load "
           f"(cold x{b['speedup_vs_load_cold']:.1f}; target x20), "
-          f"x{b['speedup_vs_render']:.1f} vs the xacro with inertials")
-    print(f"one candidate: {c['candidate_ms']:.1f} ms (target 15) = build "
-          f"{c['build_ms']:.1f} + limits over the cycle {c['limits over the cycle_ms']:.1f} + "
-          f"dynamics with water {c['dynamics with water_ms']:.1f}")
+          f"x{b['speedup_vs_render']:.1f} vs the xacro with inertials; CPU time: fk.load "
+          f"{b['load_cpu_ms']:.1f} ms, direct {b['direct_cpu_ms']:.2f} ms, "
+          f"x{b['speedup_vs_load_cpu']:.1f}")
+    print(f"one candidate: {c['candidate_ms']:.1f} ms wall, {c['candidate_cpu_ms']:.1f} ms CPU "
+          f"(target 15) = build {c['build_ms']:.1f} + limits over the cycle "
+          f"{c['limits over the cycle_ms']:.1f} + dynamics with water "
+          f"{c['dynamics with water_ms']:.1f} (wall)")
     if "throughput_candidates_per_s" in res:
         t = res["throughput_candidates_per_s"]
         print(f"candidates/s: local 1 worker {t['local_1']:.1f}, 2 workers {t['local_2']:.1f} "

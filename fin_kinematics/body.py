@@ -39,6 +39,8 @@ LINK = LINKS[-1]
 FRAME = "fin_tip"
 #: The joints that carry it, root first (psi_2, psi_3 mimic psi_1: Psi = 3 psi_1).
 CHAIN = ("theta_1", "psi_1", "psi_2", "psi_3")
+#: The (theta_1, Psi) pairs [rad] at which the planar form is checked, drawn once.
+_CHECK_PAIRS = np.random.default_rng(0).uniform(-3.0, 3.0, (16, 2))
 
 
 def shape_corners(urdf_xml: str, link: str) -> np.ndarray:
@@ -105,29 +107,28 @@ class BodyClearance:
         checks: the (theta_1, Psi) pairs at which the planar form is checked against Pinocchio's
             forward kinematics before it is used (a fin built from parameters has the xacro's
             tree, for which it holds: fewer suffice).
+        data: the per-thread data of ``model`` to use (the fin's own, shared), else its own.
     """
 
     def __init__(self, model: pin.Model, urdf_xml: str | None, hull: BodyHull, prefix: str = "",
                  *, corners: dict[str, np.ndarray] | None = None,
                  open_model: pin.Model | None = None,
                  mimics: dict[str, tuple[str, float, float]] | None = None,
-                 checks: int = 16):
+                 checks: int = 16, data: ThreadData | None = None):
         if urdf_xml is not None:
             corners = {prefix + n: shape_corners(urdf_xml, prefix + n) for n in LINKS}
             open_model = pin.buildModelFromXML(urdf_xml)  # without mimics: each joint's axis
             mimics = _mimics(urdf_xml)
         self.hull = hull
         self.model = model
-        self._data = ThreadData(model)  # Pinocchio data per thread (the general path)
-        data = self._data.get()
+        self._data = data or ThreadData(model)  # Pinocchio data per thread (the general path)
         if not model.existFrame(hull.link):
             raise DescriptionError(f"<fin:body_hull link={hull.link!r}>: no such link")
         base_id = model.getFrameId(hull.link)
         if model.frames[base_id].parentJoint != 0:
             raise DescriptionError(f"the body hull's link {hull.link!r} must be fixed to the "
                                    f"robot's base")
-        pin.framesForwardKinematics(model, data, pin.neutral(model))
-        base = data.oMf[base_id]
+        base = model.frames[base_id].placement  # on the universe joint: its world placement
         self.rotation = base.rotation.copy()  # hull box -> world
         self.center = base.act(hull.center)
         self.half = hull.half_extents.copy()
@@ -161,6 +162,8 @@ class BodyClearance:
         joints.append(len(CHAIN) - 1)
         self.local_points = np.vstack(points)  # (33, 3) [m]
         self.point_joints = np.array(joints)  # each point's joint, an index into CHAIN
+        ends = np.cumsum([len(c) for c in points])  # the points of joint k: a slice
+        self._slices = [slice(a, b) for a, b in zip((0, *ends[:-2]), (*ends[:-2], ends[-1]))]
         self._joint_ids = [model.getJointId(prefix + n) for n in CHAIN]
         self._iq = {n: model.idx_qs[model.getJointId(prefix + n)] for n in ("theta_1", "psi_1")}
         self._quick = None
@@ -178,10 +181,10 @@ class BodyClearance:
         data = self._data.get()
         pin.forwardKinematics(self.model, data, q)
         out = np.empty_like(self.local_points)
-        for k, j in enumerate(self._joint_ids):
-            M = data.oMi[j]
-            sel = self.point_joints == k
-            out[sel] = self.local_points[sel] @ M.rotation.T + M.translation
+        oMi, local = data.oMi, self.local_points
+        for sel, j in zip(self._slices, self._joint_ids):
+            M = oMi[j]
+            out[sel] = local[sel] @ M.rotation.T + M.translation
         return out
 
     def _general(self, theta_1: float, psi: float) -> float:
@@ -192,7 +195,7 @@ class BodyClearance:
     def _build_planar(self, open_model: pin.Model, mimics: dict, prefix: str, checks: int = 16):
         """(angle terms, offsets, points per joint, box) of the planar form, or None when it
         does not apply."""
-        if not np.array_equal(self.rotation, np.eye(3)):
+        if self.rotation.tolist() != [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]:
             return None
         q0 = pin.neutral(open_model)
         terms, offsets, xs, x = [], [], [], 0.0
@@ -247,8 +250,10 @@ class BodyClearance:
             self._quick = (offsets[0], cmath.exp(1j * phi0), 1j * a0, 1j * bends[0][2], steps,
                            tuple(discs), cy, cz)
         self._planar = planar
-        rng = np.random.default_rng(0)  # the planar form against Pinocchio's kinematics
-        for theta_1, psi in rng.uniform(-3.0, 3.0, (checks, 2)):
+        # the planar form against Pinocchio's kinematics
+        pairs = _CHECK_PAIRS[:checks] if checks <= len(_CHECK_PAIRS) else \
+            np.random.default_rng(0).uniform(-3.0, 3.0, (checks, 2))
+        for theta_1, psi in pairs.tolist():
             if abs(self._fast(planar, theta_1, psi) - self._general(theta_1, psi)) > 1e-12:
                 return None
         return planar

@@ -147,6 +147,13 @@ def start_values(name: str, value: object) -> tuple[float, float, float]:
     return wrap_angle(float(arr[0])), float(arr[1]), float(arr[2])
 
 
+def _cross_norm(a: np.ndarray, b: np.ndarray) -> float:
+    """|a x b| of two 3-vectors (np.cross's result, without its overhead)."""
+    (ax, ay, az), (bx, by, bz) = a.tolist(), b.tolist()
+    return math.sqrt((ay * bz - az * by) ** 2 + (az * bx - ax * bz) ** 2
+                     + (ax * by - ay * bx) ** 2)
+
+
 class LoopClosure:
     """Newton-Raphson on the passive joints of the fin's closed loop.
 
@@ -237,8 +244,8 @@ class LoopClosure:
         on the spinning link): the ball tilt then needs only the rotation from m to n."""
         if self._iv_spin is None:
             return None
-        model, data = self.model, self.model.createData()
-        cm, cd = self.constraint, self.constraint.createData()
+        model, (data, cd, _) = self.model, self._work()  # this thread's buffers, made once
+        cm = self.constraint
         axes = []
         for vals in ((0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.3, -0.5, 0.4, 0.01, 0.02, 0.7)):
             q = self.loop_q(*vals)
@@ -280,7 +287,7 @@ class LoopClosure:
         """The closed-form start, if joint V lies on joint I's axis and the formula closes the
         loop (Pinocchio residual <= 1e-11 m) at test servo pairs; else None."""
         model = self.model
-        data = model.createData()
+        data, cd, _ = self._work()  # this thread's buffers, made once
         q0 = pin.neutral(model)
         pin.computeJointJacobians(model, data, q0)
         p = self.prefix
@@ -293,14 +300,14 @@ class LoopClosure:
         a1 = a1 / np.linalg.norm(a1)
         a5 = a5 / np.linalg.norm(a5)
         p1, p5, p2 = (np.array(data.oMi[j].translation) for j in (j1, j5, j2))
-        if np.linalg.norm(np.cross(a1, a5)) > 1e-9 or np.linalg.norm(np.cross(p5 - p1, a1)) > 1e-9:
+        if _cross_norm(a1, a5) > 1e-9 or _cross_norm(p5 - p1, a1) > 1e-9:
             return None  # joint V is not on joint I's axis
         l0 = float(np.linalg.norm(p5 - p1))
         r = p2 - p1
         L1 = float(np.linalg.norm(r - (r @ a1) * a1))
         if l0 < 1e-9 or L1 < 1e-9:
             return None
-        cm, cd = self.constraint, self.constraint.createData()
+        cm = self.constraint
         pairs = [(t1, t1 + d) for t1 in (-0.9, 0.0, 0.6) for d in (-1.3, -0.5, 0.0, 0.4, 1.2)]
         pairs = pairs[::max(1, len(pairs) // max(1, self._checks))]
         for sign in (1.0, -1.0):

@@ -84,7 +84,9 @@ class Fin:
             raise DescriptionError(f"{source}: {e}") from None
         self.open_model = build_model(urdf_xml, source)
         hull = read_body_hull(urdf_xml, prefix)
-        self._setup(None if hull is None else BodyClearance(self.model, urdf_xml, hull, prefix))
+        self._data = ThreadData(self.model)  # shared with the body clearance
+        self._setup(None if hull is None else BodyClearance(self.model, urdf_xml, hull, prefix,
+                                                            data=self._data))
 
     @classmethod
     def from_parameters(cls, params: dict[str, float] | None = None, *, prefix: str = "",
@@ -107,9 +109,14 @@ class Fin:
         self.key = ("parameters", prefix, side, tuple(sorted(p.items())))
         self._source = "the fin's parameters"
         self.model, self.open_model, self.ball = parts.model, parts.open_model, parts.ball
+        self._data = ThreadData(self.model)  # shared with the body clearance
+        # the xacro's tree, whose planar clearance and closed-form start hold for every
+        # variant (tests/test_variant.py): each checked at one (theta_1, Psi) pair, all 33
+        # points, and at three servo pairs (Delta < 0, = 0, > 0), against Pinocchio
         self._setup(BodyClearance(self.model, None, parts.hull, prefix, corners=parts.corners,
-                                  open_model=self.open_model, mimics=parts.mimics, checks=2),
-                    checks=4)
+                                  open_model=self.open_model, mimics=parts.mimics, checks=1,
+                                  data=self._data),
+                    checks=2)
         return self
 
     @property
@@ -123,10 +130,10 @@ class Fin:
         return self._urdf_xml
 
     def _setup(self, body: BodyClearance | None, checks: int = 15) -> None:
-        """Everything built from :attr:`model`, :attr:`open_model`, :attr:`ball` and the body
-        clearance (``checks``: of the loop's closed form, see :class:`LoopClosure`)."""
+        """Everything built from :attr:`model` (its per-thread data ``_data`` made),
+        :attr:`open_model`, :attr:`ball` and the body clearance (``checks``: of the loop's
+        closed form, see :class:`LoopClosure`)."""
         prefix = self.prefix
-        self._data = ThreadData(self.model)
         self.closure = LoopClosure(self.open_model, self.ball, prefix, checks=checks)
         self.limits = Limits.from_model(self.model, self.ball.max_tilt, prefix)
         self.body = body

@@ -73,11 +73,15 @@ def volume_integrals(triangles: np.ndarray, weights: np.ndarray | float = 1.0,
     (n, 3, 3) [m] bound (outward winding), each triangle's terms times its ``weights`` (a
     density [kg/m^3]: then the integrals of the mass): shape (10,); or, with ``starts`` (the
     first triangle of each body, increasing from 0), one row per body: (bodies, 10)."""
-    (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) = np.moveaxis(np.asarray(triangles, float), 0, -1)
+    # one contiguous row per vertex coordinate (strided columns cost more than the arithmetic)
+    (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) = np.ascontiguousarray(
+        np.asarray(triangles, float).transpose(1, 2, 0))
     ax, ay, az = x1 - x0, y1 - y0, z1 - z0
     bx, by, bz = x2 - x0, y2 - y0, z2 - z0
-    w = np.broadcast_to(np.asarray(weights, dtype=float), x0.shape)
-    nx, ny, nz = (ay * bz - az * by) * w, (az * bx - ax * bz) * w, (ax * by - ay * bx) * w
+    nx, ny, nz = (ay * bz - az * by), (az * bx - ax * bz), (ax * by - ay * bx)
+    if not (np.ndim(weights) == 0 and float(weights) == 1.0):  # x 1.0 is exact: skipped
+        w = np.broadcast_to(np.asarray(weights, dtype=float), x0.shape)
+        nx, ny, nz = nx * w, ny * w, nz * w
     terms = np.empty((10, x0.size))
     f2 = []
     for k, (n, u0, u1, u2) in enumerate(((nx, x0, x1, x2), (ny, y0, y1, y2), (nz, z0, z1, z2))):
@@ -122,13 +126,23 @@ def solid_integrals(solids: list[Solid]) -> list[np.ndarray]:
     it; a joined solid sums its pieces'); those not yet known in one pass over their
     triangles."""
     todo: dict[int, Solid] = {}
+    tris, counts = [], []
     for solid in solids:
-        for piece in solid.pieces or (solid,):
-            if piece.integrals is None:
+        pieces = solid.pieces or (solid,)
+        if solid.pieces is not None and all(p.integrals is None and id(p) not in todo
+                                            for p in pieces):
+            # every piece new: the joined solid's triangles are theirs, in order
+            todo.update((id(p), p) for p in pieces)
+            tris.append(solid.vertices[solid.faces])
+            counts += [len(p.faces) for p in pieces]
+            continue
+        for piece in pieces:
+            if piece.integrals is None and id(piece) not in todo:
                 todo[id(piece)] = piece
+                tris.append(piece.vertices[piece.faces])
+                counts.append(len(piece.faces))
     if todo:
-        tris = [s.vertices[s.faces] for s in todo.values()]
-        starts = np.cumsum([0] + [len(t) for t in tris[:-1]])
+        starts = np.cumsum([0] + counts[:-1])
         rows = volume_integrals(np.concatenate(tris), 1.0, starts)
         for s, row in zip(todo.values(), rows):
             s.integrals = row

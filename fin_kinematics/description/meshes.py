@@ -178,6 +178,23 @@ def _box_of(x0: float, y0: float, z0: float, x1: float, y1: float, z1: float) ->
     return _closed(v * (hi - lo) + 0.5 * (lo + hi), f, outward=bool(np.all(hi > lo)))
 
 
+def _boxes(lower: np.ndarray, upper: np.ndarray) -> tuple[list[Solid], Solid]:
+    """:func:`_box` of each row of corners (k, 3) [m], bit for bit, in one pass of array
+    operations; and the boxes but the first :func:`_join`-ed (each box's vertices a view of
+    the joined solid's)."""
+    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    if not np.all(hi > lo):
+        boxes = [_box(tuple(a), tuple(b)) for a, b in zip(lo.tolist(), hi.tolist())]
+        return boxes, _join(boxes[1:])
+    v, f = _unit("box", 0)
+    vertices = v[None] * (hi - lo)[:, None] + (0.5 * (lo + hi))[:, None]
+    vertices = np.round(vertices / GRID) * GRID + 0.0
+    boxes = [Solid(b, f) for b in vertices]
+    rest = len(boxes) - 1
+    faces = (f[None] + len(v) * np.arange(rest)[:, None, None]).reshape(-1, 3)
+    return boxes, Solid(vertices[1:].reshape(-1, 3), faces, tuple(boxes[1:]))
+
+
 @lru_cache(maxsize=CACHED_SOLIDS)
 def _sphere(center: tuple[float, float, float], radius: float, hollow: float = 0.0) -> Solid:
     """A ball, or a spherical shell of inner radius ``hollow`` (an inward-facing inner sphere)."""
@@ -296,12 +313,13 @@ def _sheet_solids(leading_edge: float, sheet_width: float, petg_thickness: float
     x0, x1 = leading_edge - sheet_width, leading_edge
     t, rib = 0.5 * petg_thickness, rib_size
     count = max(1, int(length / rib_pitch))
-    ribs = []
+    lower, upper = [(x0, 0.0, -t)], [(x1, length, t)]  # the sheet, then the ribs
     for k in range(count):
         yc = (k + 0.5) * length / count
-        ribs.append(_box((x0, yc - 0.5 * rib, t), (x1, yc + 0.5 * rib, t + rib)))
-        ribs.append(_box((x0, yc - 0.5 * rib, -t - rib), (x1, yc + 0.5 * rib, -t)))
-    return _box((x0, 0.0, -t), (x1, length, t)), _join(ribs)
+        lower += [(x0, yc - 0.5 * rib, t), (x0, yc - 0.5 * rib, -t - rib)]
+        upper += [(x1, yc + 0.5 * rib, t + rib), (x1, yc + 0.5 * rib, -t)]
+    boxes, ribs = _boxes(np.array(lower), np.array(upper))
+    return boxes[0], ribs
 
 
 def _join(solids: list[Solid]) -> Solid:

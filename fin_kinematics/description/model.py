@@ -103,8 +103,22 @@ def clearance_shapes(p: Mapping[str, float], side: str = "left"
             "compliant_3": [sheet(0.5 * gap, p["H3_petg"]), *plate]}
 
 
+#: The joints whose placements, limits or inertias a variant sets, and the frames it places.
+_JOINTS = ("theta_1", "theta_5", "theta_2", "dz_3", "dz_4", "psi_1", "psi_2", "psi_3",
+           *(j for j in LINK_JOINT.values() if j != "universe"))
+_FRAMES = ("fin_mount", *(f + k for f in ("fin_tip", "ball_n", "ball_m") for k in ("_joint", "")))
+
+
+class _Tree(NamedTuple):
+    """A template model and the ids a variant's numbers go to (looked up once)."""
+
+    model: pin.Model
+    joints: dict[str, int]
+    frames: dict[str, int]
+
+
 @lru_cache(maxsize=8)
-def _template(prefix: str, side: str) -> tuple[pin.Model, pin.Model]:
+def _template(prefix: str, side: str) -> tuple[_Tree, _Tree]:
     """The tree of the packaged fin with ``prefix`` and ``side``: (mimic model, open model)."""
     from ..paths import URDF_PATH
     if (prefix, side) == ("", "left"):
@@ -112,7 +126,11 @@ def _template(prefix: str, side: str) -> tuple[pin.Model, pin.Model]:
     else:
         from .xacro import render
         text = render({"prefix": prefix, "side": side})
-    return pin.buildModelFromXML(text, mimic=True), pin.buildModelFromXML(text)
+    trees = []
+    for model in (pin.buildModelFromXML(text, mimic=True), pin.buildModelFromXML(text)):
+        trees.append(_Tree(model, {n: model.getJointId(prefix + n) for n in _JOINTS},
+                           {n: model.getFrameId(prefix + n) for n in _FRAMES}))
+    return trees[0], trees[1]
 
 
 def _inertia(i: Inertial, s: float) -> pin.Inertia:
@@ -123,43 +141,57 @@ def _inertia(i: Inertial, s: float) -> pin.Inertia:
     return pin.Inertia(i.mass, m * i.com, i.inertia * np.outer(m, m))
 
 
-def _set_numbers(model: pin.Model, p: Mapping[str, float], prefix: str, s: float,
-                 inertia: dict[str, pin.Inertia], mimic: bool) -> None:
-    def jid(n: str) -> int:
-        return model.getJointId(prefix + n)
-
-    placements = model.jointPlacements
-    mount = model.frames[model.getFrameId(prefix + "fin_mount")].placement
-    placements[jid("theta_5")] = mount * pin.SE3(np.eye(3), np.array([-p["l0"], 0.0, 0.0]))
+def _numbers(p: Mapping[str, float], s: float, mount: pin.SE3
+             ) -> tuple[dict[str, pin.SE3], dict[str, pin.SE3], dict[str, tuple[float, float]]]:
+    """(joint placements, frame placements, joint bounds) of design ``p`` on side ``s``."""
+    eye = np.eye(3)
+    joints = {"theta_5": mount * pin.SE3(eye, np.array([-p["l0"], 0.0, 0.0]))}
     for joint, length in (("theta_2", p["L1"]), ("psi_1", p["L1"]), ("psi_2", p["H1"]),
                           ("psi_3", p["H2"])):
-        placements[jid(joint)] = pin.SE3(np.eye(3), np.array([0.0, s * length, 0.0]))
+        joints[joint] = pin.SE3(eye, np.array([0.0, s * length, 0.0]))
     stud = pin.rpy.rpyToMatrix(0.0, -_PI_2, -s * p["ball_mount_angle"])
-    for frame, R, xyz in (("fin_tip", np.eye(3), (0.0, s * p["H3"], 0.0)),
+    frames = {}
+    for frame, R, xyz in (("fin_tip", eye, (0.0, s * p["H3"], 0.0)),
                           ("ball_n", stud, (-p["L2"], 0.0, 0.0)),
                           ("ball_m", stud, (0.0, s * p["L5"], 0.0))):
-        placement = pin.SE3(R, np.array(xyz))
-        for name in (frame + "_joint", frame):
-            model.frames[model.getFrameId(prefix + name)].placement = placement
-    lower, upper = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
+        frames[frame + "_joint"] = frames[frame] = pin.SE3(R, np.array(xyz))
     bounds = {"theta_1": (-p["theta_max"], p["theta_max"]),
               "theta_5": (-p["theta_max"], p["theta_max"]),
               "theta_2": (-p["theta_2_max"], p["theta_2_max"]),
               "dz_3": (0.0, p["dz3_max"]), "dz_4": (0.0, p["dz4_max"]),
               **{n: (-p["psi_max"] / 3, p["psi_max"] / 3) for n in ("psi_1", "psi_2", "psi_3")}}
+    return joints, frames, bounds
+
+
+def _set_numbers(tree: _Tree, numbers, inertia: dict[str, pin.Inertia]) -> pin.Model:
+    """A copy of the template ``tree``'s model with a variant's :func:`_numbers` and link
+    inertias set."""
+    model = tree.model.copy()
+    joint, frame = tree.joints, tree.frames
+    placements, frames, bounds = numbers
+    model_placements = model.jointPlacements
+    for name, placement in placements.items():
+        model_placements[joint[name]] = placement
+    model_frames = model.frames
+    for name, placement in frames.items():
+        model_frames[frame[name]].placement = placement
+    lower, upper = model.lowerPositionLimit.copy(), model.upperPositionLimit.copy()
+    nqs, idx_qs = model.nqs, model.idx_qs
     for name, (lo, hi) in bounds.items():
-        j = jid(name)
-        if model.nqs[j] == 0:
+        j = joint[name]
+        if nqs[j] == 0:
             continue  # a mimic joint: no coordinate of its own
-        lower[model.idx_qs[j]], upper[model.idx_qs[j]] = lo, hi
+        lower[idx_qs[j]], upper[idx_qs[j]] = lo, hi
     model.lowerPositionLimit, model.upperPositionLimit = lower, upper
-    for link, joint in LINK_JOINT.items():
-        if joint == "universe":
-            model.inertias[0] = mount.act(inertia[link])
-            frame = model.frames[model.getFrameId(prefix + "fin_mount")]
-            frame.inertia = inertia[link]
+    inertias = model.inertias
+    for link, name in LINK_JOINT.items():
+        if name == "universe":
+            mount = model_frames[frame["fin_mount"]]
+            inertias[0] = mount.placement.act(inertia[link])
+            mount.inertia = inertia[link]
         else:
-            model.inertias[jid(joint)] = inertia[link]
+            inertias[joint[name]] = inertia[link]
+    return model
 
 
 def fin_models(params: Mapping[str, float], prefix: str = "", side: str = "left") -> FinModels:
@@ -171,15 +203,14 @@ def fin_models(params: Mapping[str, float], prefix: str = "", side: str = "left"
     s = 1.0 if side == "left" else -1.0
     inertials = link_inertials(dict(p))
     for link, i in inertials.items():
-        if not (i.mass > 0 and np.all(np.isfinite(i.inertia)) and np.all(np.isfinite(i.com))):
+        if not (i.mass > 0 and np.isfinite(i.inertia).all() and np.isfinite(i.com).all()):
             raise FinValueError(f"the design parameters give link {link} no valid mass "
                                 f"properties (mass {i.mass:g} kg): its parts are degenerate; "
                                 f"check the part sizes")
     inertia = {link: _inertia(i, s) for link, i in inertials.items()}
     template, open_template = _template(prefix, side)
-    model, open_model = template.copy(), open_template.copy()
-    for m, mimic in ((model, True), (open_model, False)):
-        _set_numbers(m, p, prefix, s, inertia, mimic)
+    numbers = _numbers(p, s, template.model.frames[template.frames["fin_mount"]].placement)
+    model, open_model = (_set_numbers(t, numbers, inertia) for t in (template, open_template))
     ball = BallConstraint(
         body_a=prefix + "rear_link", p_ap=np.array([0.0, s * p["L5"], 0.0]),
         body_b=prefix + "connector", p_bq=np.array([-p["L2"], 0.0, 0.0]),

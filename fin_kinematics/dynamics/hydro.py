@@ -75,6 +75,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
@@ -229,13 +230,17 @@ def tip_planform(params: dict[str, float], strips: int, chord_panels: int):
             np.repeat(mass / chord_panels, chord_panels))
 
 
+@lru_cache(maxsize=16)
 def skin_grid(strips: int, chord_panels: int):
     """Bilinear parameters of the skin's panel centres: u (span, O1-O5 edge = 0, E-B edge = 1),
-    w (chord, front edge O1-E = 0, rear edge O5-B = 1), and the cell sizes du, dw."""
+    w (chord, front edge O1-E = 0, rear edge O5-B = 1), and the cell sizes du, dw (made once
+    per grid, read-only)."""
     u = (np.arange(strips) + 0.5) / strips
     w = (np.arange(chord_panels) + 0.5) / chord_panels
     uu, ww = np.meshgrid(u, w, indexing="ij")
-    return uu.ravel(), ww.ravel(), 1.0 / strips, 1.0 / chord_panels
+    uu, ww = uu.ravel(), ww.ravel()
+    uu.flags.writeable = ww.flags.writeable = False
+    return uu, ww, 1.0 / strips, 1.0 / chord_panels
 
 
 def skin_corners(model: pin.Model, data: pin.Data, frames: dict[str, int]) -> np.ndarray:
