@@ -162,7 +162,9 @@ class BodyClearance:
         joints.append(len(CHAIN) - 1)
         self.local_points = np.vstack(points)  # (33, 3) [m]
         self.point_joints = np.array(joints)  # each point's joint, an index into CHAIN
-        ends = np.cumsum([len(c) for c in points])  # the points of joint k: a slice
+        ends = [len(points[0])]  # the points of joint k: a slice (the tip is the last joint's)
+        for c in points[1:]:
+            ends.append(ends[-1] + len(c))
         self._slices = [slice(a, b) for a, b in zip((0, *ends[:-2]), (*ends[:-2], ends[-1]))]
         self._joint_ids = [model.getJointId(prefix + n) for n in CHAIN]
         self._iq = {n: model.idx_qs[model.getJointId(prefix + n)] for n in ("theta_1", "psi_1")}
@@ -227,13 +229,14 @@ class BodyClearance:
         cy, cz, hy, hz = (float(self.center[1]), float(self.center[2]), float(self.half[1]),
                           float(self.half[2]))
         per_joint, discs = [], []
-        for k in range(len(CHAIN)):
-            pts = self.local_points[self.point_joints == k]
-            # constant along x: each point's excess over the hull's x extent
-            dx = np.abs(pts[:, 0] + xs[k] - self.center[0]) - self.half[0]
+        cx, hx = float(self.center[0]), float(self.half[0])
+        local = self.local_points.tolist()
+        for k, sel in enumerate(self._slices):  # the points of joint k
+            xk = float(xs[k])
             # corners that differ only in x share (y, z): keep the one nearer the hull in x
             best: dict[tuple[float, float], float] = {}
-            for (py, pz), d in zip(pts[:, 1:].tolist(), dx.tolist()):
+            for px, py, pz in local[sel]:
+                d = abs(px + xk - cx) - hx  # constant along x: the excess over the hull's x
                 best[(py, pz)] = min(d, best.get((py, pz), math.inf))
             points = tuple((complex(py, pz), d) for (py, pz), d in best.items())
             per_joint.append(points)

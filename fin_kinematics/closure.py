@@ -293,8 +293,9 @@ class LoopClosure:
         p = self.prefix
         j1, j5, j2 = (model.getJointId(p + n) for n in ("theta_1", "theta_5", "theta_2"))
         v1, v5 = (model.idx_vs[j] for j in (j1, j5))
-        a1 = np.array(data.J[3:6, v1])
-        a5 = np.array(data.J[3:6, v5])
+        J = data.J  # (a copy of the whole Jacobian: read once)
+        a1 = np.array(J[3:6, v1])
+        a5 = np.array(J[3:6, v5])
         if np.linalg.norm(a1) < 1e-12 or np.linalg.norm(a5) < 1e-12:
             return None  # not revolute
         a1 = a1 / np.linalg.norm(a1)

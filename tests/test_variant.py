@@ -162,3 +162,32 @@ def test_scaled_primitives_are_trimesh_bit_for_bit():
         v, f = _revolved(r, h, bore)
         m = trimesh.creation.annulus(bore, r, h, sections=CYLINDER_SECTIONS)
         assert np.array_equal(v, m.vertices) and np.array_equal(f, m.faces)
+
+
+def test_section_integrals_equal_the_meshes_divergence_integrals():
+    """The parts integrated from their sections (tubes, foil, tip plate, boxes: prisms, the
+    mesh made only when read) against the divergence-theorem integrals of their own meshes'
+    triangles (an independent path), on a fresh random variant; the scalar grid rounding the
+    sections use equals the meshes'."""
+    from fin_kinematics.description.inertials import volume_integrals
+    from fin_kinematics.description.meshes import _on_grid, _on_grid_1, build_parts
+
+    p = resolve_parameters({**_variants(1, 13)[0], "petg_thickness": 0.00093,
+                            "tip_chord": 0.1017})
+    parts = [part for ps in build_parts(p).values() for part in ps]
+    known = [part for part in parts if part.solid.integrals is not None
+             or (part.solid.pieces and all(q.integrals is not None for q in part.solid.pieces))]
+    names = {part.name for part in known}
+    assert {"shaft", "hub", "foil", "sleeve", "rod", "collar", "sheet", "ribs", "tip_plate",
+            "servo_I", "servo_V"} <= names, names
+    for part in known:
+        s = part.solid
+        fast = s.integrals if s.pieces is None else np.sum([q.integrals for q in s.pieces], 0)
+        mesh = volume_integrals(s.vertices[s.faces])
+        scale = np.abs(mesh).max()
+        assert np.abs(fast - mesh).max() <= 1e-12 * scale, part.name
+        assert fast[0] > 0, part.name
+    xs = np.random.default_rng(4).uniform(-0.4, 0.4, 2000)
+    halves = (np.arange(-500, 500) + 0.5) * 1e-7  # ties: halves to even, as np.round
+    for x in np.concatenate([xs, halves]):
+        assert _on_grid_1(float(x)) == _on_grid(x)

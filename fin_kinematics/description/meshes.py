@@ -20,6 +20,7 @@ import trimesh
 from trimesh.exchange.stl import export_stl
 
 from ..errors import FinValueError
+from .prisms import box_integrals, prism_integrals, section_moments
 
 #: Facets around a cylinder, stations along each side of the NACA section and along the tip plate,
 #: subdivisions of the icospheres: the mesh resolution (not dimensions).
@@ -51,14 +52,40 @@ class Solid:
     """A closed triangle mesh as arrays: vertices (n, 3) [m] on the :data:`GRID`, faces (m, 3)
     wound outward (read-only: a solid may be shared by several parts). ``pieces``: the solids
     it joins (:func:`_join`), else None; ``integrals``: its volume integrals once computed
-    (:func:`~.inertials.solid_integrals`)."""
+    (:func:`~.inertials.solid_integrals`). A solid made by :meth:`lazy` knows its integrals
+    and builds its mesh when first read."""
 
-    __slots__ = ("vertices", "faces", "pieces", "integrals")
+    __slots__ = ("_vertices", "_faces", "_make", "pieces", "integrals")
 
     def __init__(self, vertices: np.ndarray, faces: np.ndarray, pieces: tuple | None = None):
         vertices.flags.writeable = False
         faces.flags.writeable = False
-        self.vertices, self.faces, self.pieces, self.integrals = vertices, faces, pieces, None
+        self._vertices, self._faces, self._make = vertices, faces, None
+        self.pieces, self.integrals = pieces, None
+
+    @classmethod
+    def lazy(cls, make, integrals: np.ndarray) -> "Solid":
+        """The solid ``make()`` returns, its volume ``integrals`` (10,) known without it: the
+        mesh is made when its vertices or faces are first read."""
+        self = cls.__new__(cls)
+        self._vertices = self._faces = None
+        self._make, self.pieces, self.integrals = make, None, integrals
+        return self
+
+    def _built(self) -> None:
+        if self._vertices is None:
+            solid = self._make()
+            self._vertices, self._faces, self._make = solid.vertices, solid.faces, None
+
+    @property
+    def vertices(self) -> np.ndarray:
+        self._built()
+        return self._vertices
+
+    @property
+    def faces(self) -> np.ndarray:
+        self._built()
+        return self._faces
 
     def __iter__(self):
         return iter((self.vertices, self.faces))
@@ -157,12 +184,69 @@ def _icosphere(radius: float) -> tuple[np.ndarray, np.ndarray]:
 CACHED_SOLIDS = 2048
 
 
+def _on_grid(x):
+    """Coordinates rounded to the :data:`GRID`, as :func:`_closed` rounds a mesh's."""
+    return np.round(np.asarray(x, dtype=float) / GRID) * GRID + 0.0
+
+
+def _on_grid_1(x: float) -> float:
+    """:func:`_on_grid` of one coordinate (the same halves-to-even rounding)."""
+    return round(x / GRID) * GRID + 0.0
+
+
+#: The coordinates (0 x, 1 y, 2 z) that _ONTO takes a primitive's x, y and z onto.
+_ONTO_AXES = {a: tuple(int(np.flatnonzero(m[:, k])[0]) for k in range(3))
+              for a, m in _ONTO.items()}
+
+
+@lru_cache(maxsize=64)
+def _rim(sections: int) -> tuple[np.ndarray, np.ndarray]:
+    """The top-cap rim vertices of the unit cylinder and annulus (:func:`_unit`), in order
+    around the axis: (cylinder rim (n,), annulus outer rim, annulus inner rim) indices."""
+    rims = []
+    for kind, radii in (("cylinder", (1.0,)), ("annulus", (2.0, 1.0))):
+        v, _ = _unit(kind, sections)
+        r = np.hypot(v[:, 0], v[:, 1])
+        for radius in radii:
+            idx = np.flatnonzero((v[:, 2] > 0.0) & (np.abs(r - radius) < 1e-9))
+            rims.append(idx[np.argsort(np.arctan2(v[idx, 1], v[idx, 0]))])
+    return tuple(rims)
+
+
+@lru_cache(maxsize=CACHED_SOLIDS)
+def _tube_section(radius: float, bore: float) -> tuple[float, ...]:
+    """The :func:`~.prisms.section_moments` of a tube's (or cylinder's) cross-section, its
+    vertices as :func:`_revolved` scales them and :func:`_closed` rounds them."""
+    cylinder, outer, inner = _rim(CYLINDER_SECTIONS)
+    if bore <= 0.0:
+        v, _ = _unit("cylinder", CYLINDER_SECTIONS)
+        return section_moments(*(_on_grid(v[cylinder, k] * float(radius)) for k in (0, 1)))
+    v, _ = _unit("annulus", CYLINDER_SECTIONS)
+    out = section_moments(*(_on_grid(v[outer, k] * (float(radius) / 2.0)) for k in (0, 1)))
+    hole = section_moments(*(_on_grid(v[inner, k] * float(bore)) for k in (0, 1)))
+    return tuple(a - b for a, b in zip(out, hole))
+
+
 @lru_cache(maxsize=CACHED_SOLIDS)
 def _tube(axis: str, start: float, end: float, radius: float, bore: float = 0.0) -> Solid:
-    """A cylinder (``bore`` = 0) or a tube on a coordinate axis, from ``start`` to ``end``."""
-    v, f = _revolved(radius, end - start, bore if bore > 0.0 else 0.0)
-    vertices = (v + [0.0, 0.0, 0.5 * (start + end)]) @ _ONTO[axis].T
-    return _closed(vertices, f, outward=True)  # a proper rotation of an outward primitive
+    """A cylinder (``bore`` = 0) or a tube on a coordinate axis, from ``start`` to ``end``;
+    its integrals from its section (a prism), its mesh made when read."""
+    bore = bore if bore > 0.0 else 0.0
+
+    def make() -> Solid:
+        v, f = _revolved(radius, end - start, bore)
+        vertices = (v + [0.0, 0.0, 0.5 * (start + end)]) @ _ONTO[axis].T
+        return _closed(vertices, f, outward=True)  # a proper rotation of an outward primitive
+
+    half = abs(float(end - start)) / 2.0
+    small = min(radius - bore, half, radius * math.sin(math.pi / CYLINDER_SECTIONS))
+    if small < FEATURE or 0.0 < bore < FEATURE:
+        return make()  # trimesh's own primitive (merged vertices): integrated as a mesh
+    mid = 0.5 * (start + end)
+    w0, w1 = _on_grid_1(-half + mid), _on_grid_1(half + mid)
+    # the primitive's (x, y, z) onto the axis: z along it, (x, y) as _ONTO permutes them
+    return Solid.lazy(make, prism_integrals(_tube_section(radius, bore), w0, w1,
+                                            _ONTO_AXES[axis]))
 
 
 def _box(lower: tuple[float, float, float], upper: tuple[float, float, float]) -> Solid:
@@ -175,7 +259,12 @@ def _box_of(x0: float, y0: float, z0: float, x1: float, y1: float, z1: float) ->
     lower, upper = (x0, y0, z0), (x1, y1, z1)
     lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     v, f = _unit("box", 0)
-    return _closed(v * (hi - lo) + 0.5 * (lo + hi), f, outward=bool(np.all(hi > lo)))
+    outward = bool(np.all(hi > lo))
+    solid = _closed(v * (hi - lo) + 0.5 * (lo + hi), f, outward=outward)
+    if outward:  # its integrals from its rounded corners
+        solid.integrals = box_integrals(solid.vertices.min(axis=0)[None],
+                                        solid.vertices.max(axis=0)[None])[0]
+    return solid
 
 
 def _boxes(lower: np.ndarray, upper: np.ndarray) -> tuple[list[Solid], Solid]:
@@ -190,6 +279,8 @@ def _boxes(lower: np.ndarray, upper: np.ndarray) -> tuple[list[Solid], Solid]:
     vertices = v[None] * (hi - lo)[:, None] + (0.5 * (lo + hi))[:, None]
     vertices = np.round(vertices / GRID) * GRID + 0.0
     boxes = [Solid(b, f) for b in vertices]
+    for box, row in zip(boxes, box_integrals(vertices.min(axis=1), vertices.max(axis=1))):
+        box.integrals = row  # from its rounded corners
     rest = len(boxes) - 1
     faces = (f[None] + len(v) * np.arange(rest)[:, None, None]).reshape(-1, 3)
     return boxes, Solid(vertices[1:].reshape(-1, 3), faces, tuple(boxes[1:]))
@@ -212,18 +303,35 @@ def _prism(lower: np.ndarray, upper: np.ndarray, plane: str, start: float,
 
     The section lies in ``plane`` (two axis names, "uv") between the chains ``lower`` and
     ``upper`` ((n, 2) points (u, v) at the same increasing u, lower v < upper v); where both chains
-    meet (equal points, e.g. a pointed leading edge) they share a vertex.
+    meet (equal points, e.g. a pointed leading edge) they share a vertex. Its integrals come
+    from its section (the mesh is this prism exactly: rounded coordinate by coordinate); its
+    mesh is made when read.
     """
     shared = np.all(lower == upper, axis=1)
     own, faces = _prism_faces(tuple(shared.tolist()))
     uv = np.vstack([lower, upper[own]])  # counter-clockwise: along lower, back along upper
     m = len(uv)
-    vertices = np.zeros((2 * m, 3))
     depth = 3 - _AXIS[plane[0]] - _AXIS[plane[1]]
-    for k, axis in enumerate(plane):
-        vertices[:, _AXIS[axis]] = np.tile(uv[:, k], 2)
-    vertices[:, depth] = np.repeat([start, end], m)
-    return _closed(vertices, faces)
+
+    def make() -> Solid:
+        vertices = np.zeros((2 * m, 3))
+        for k, axis in enumerate(plane):
+            vertices[:, _AXIS[axis]] = np.tile(uv[:, k], 2)
+        vertices[:, depth] = np.repeat([start, end], m)
+        return _closed(vertices, faces)
+
+    uv = np.ascontiguousarray(uv, dtype=float)
+    moments = _loop_moments(uv.tobytes())
+    return Solid.lazy(make, prism_integrals(moments, _on_grid_1(start), _on_grid_1(end),
+                                            (_AXIS[plane[0]], _AXIS[plane[1]], depth)))
+
+
+@lru_cache(maxsize=CACHED_SOLIDS)
+def _loop_moments(uv: bytes) -> tuple[float, ...]:
+    """The :func:`~.prisms.section_moments` of a section loop (its (m, 2) points' bytes), on
+    the :data:`GRID` (a section swept to other lengths is integrated once)."""
+    section = _on_grid(np.frombuffer(uv).reshape(-1, 2))
+    return section_moments(section[:, 0], section[:, 1])
 
 
 @lru_cache(maxsize=64)
