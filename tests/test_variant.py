@@ -165,8 +165,8 @@ def test_scaled_primitives_are_trimesh_bit_for_bit():
 
 
 def test_section_integrals_equal_the_meshes_divergence_integrals():
-    """The parts integrated from their sections (tubes, foil, tip plate, boxes: prisms, the
-    mesh made only when read) against the divergence-theorem integrals of their own meshes'
+    """The parts integrated from their sections (tubes, foil, tip plate: prisms, the mesh
+    made only when read) against the divergence-theorem integrals of their own meshes'
     triangles (an independent path), on a fresh random variant; the scalar grid rounding the
     sections use equals the meshes'."""
     from fin_kinematics.description.inertials import volume_integrals
@@ -178,8 +178,7 @@ def test_section_integrals_equal_the_meshes_divergence_integrals():
     known = [part for part in parts if part.solid.integrals is not None
              or (part.solid.pieces and all(q.integrals is not None for q in part.solid.pieces))]
     names = {part.name for part in known}
-    assert {"shaft", "hub", "foil", "sleeve", "rod", "collar", "sheet", "ribs", "tip_plate",
-            "servo_I", "servo_V"} <= names, names
+    assert {"shaft", "hub", "foil", "sleeve", "rod", "collar", "tip_plate"} <= names, names
     for part in known:
         s = part.solid
         fast = s.integrals if s.pieces is None else np.sum([q.integrals for q in s.pieces], 0)

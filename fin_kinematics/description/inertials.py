@@ -4,7 +4,7 @@ Each link's volume integrals (1, x, y, z, x², y², z², xy, yz, zx over its par
 its density) are sums over the triangles of its closed meshes, by the divergence theorem
 (D. Eberly, "Polyhedral Mass Properties (Revisited)", 2002): the polyhedra's exact mass
 properties, computed on the mesh arrays without building mesh objects. Parts that are prisms
-(tubes, the foil, the tip plate, boxes) carry the same integrals from their sections
+(tubes, the foil, the tip plate) carry the same integrals from their sections
 (:mod:`.prisms`, equal to round-off), and their meshes are made only when read.
 
 Units: kg, m, kg m^2.  Each inertial is the LEFT fin's, in its link's frame: the centre of mass

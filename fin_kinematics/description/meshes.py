@@ -20,7 +20,7 @@ import trimesh
 from trimesh.exchange.stl import export_stl
 
 from ..errors import FinValueError
-from .prisms import box_integrals, prism_integrals, section_moments
+from .prisms import prism_integrals, section_moments
 
 #: Facets around a cylinder, stations along each side of the NACA section and along the tip plate,
 #: subdivisions of the icospheres: the mesh resolution (not dimensions).
@@ -259,12 +259,7 @@ def _box_of(x0: float, y0: float, z0: float, x1: float, y1: float, z1: float) ->
     lower, upper = (x0, y0, z0), (x1, y1, z1)
     lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     v, f = _unit("box", 0)
-    outward = bool(np.all(hi > lo))
-    solid = _closed(v * (hi - lo) + 0.5 * (lo + hi), f, outward=outward)
-    if outward:  # its integrals from its rounded corners
-        solid.integrals = box_integrals(solid.vertices.min(axis=0)[None],
-                                        solid.vertices.max(axis=0)[None])[0]
-    return solid
+    return _closed(v * (hi - lo) + 0.5 * (lo + hi), f, outward=bool(np.all(hi > lo)))
 
 
 def _boxes(lower: np.ndarray, upper: np.ndarray) -> tuple[list[Solid], Solid]:
@@ -279,8 +274,6 @@ def _boxes(lower: np.ndarray, upper: np.ndarray) -> tuple[list[Solid], Solid]:
     vertices = v[None] * (hi - lo)[:, None] + (0.5 * (lo + hi))[:, None]
     vertices = np.round(vertices / GRID) * GRID + 0.0
     boxes = [Solid(b, f) for b in vertices]
-    for box, row in zip(boxes, box_integrals(vertices.min(axis=1), vertices.max(axis=1))):
-        box.integrals = row  # from its rounded corners
     rest = len(boxes) - 1
     faces = (f[None] + len(v) * np.arange(rest)[:, None, None]).reshape(-1, 3)
     return boxes, Solid(vertices[1:].reshape(-1, 3), faces, tuple(boxes[1:]))

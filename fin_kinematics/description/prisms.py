@@ -54,13 +54,3 @@ def prism_integrals(moments: tuple[float, ...], w0: float, w1: float,
         value[i, j] = value[j, i] = x
     return np.array([value[t] for t in _TERMS])
 
-
-def box_integrals(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """The integrals (k, 10), in :func:`prism_integrals`' order, over axis-aligned boxes
-    between the corners ``lower`` and ``upper`` (k, 3) [m] (lower < upper): products of the
-    three edges' ∫ 1, ∫ s and ∫ s² ds."""
-    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-    length, first, second = hi - lo, (hi * hi - lo * lo) / 2.0, (hi ** 3 - lo ** 3) / 3.0
-    (lx, ly, lz), (fx, fy, fz), (sx, sy, sz) = length.T, first.T, second.T
-    return np.stack([lx * ly * lz, fx * ly * lz, lx * fy * lz, lx * ly * fz, sx * ly * lz,
-                     lx * sy * lz, lx * ly * sz, fx * fy * lz, lx * fy * fz, fx * ly * fz], 1)
