@@ -77,7 +77,8 @@ def build_speed(n: int, rng) -> dict:
 
     def cold(d):
         for f in (meshes._tube, meshes._box_of, meshes._sphere, meshes._tip_plate_of,
-                  meshes._foil_of, meshes._sheet_solids):
+                  meshes._foil_of, meshes._sheet_solids, meshes._tube_section,
+                  meshes._loop_moments, meshes._foil_section):
             f.cache_clear()
         Fin.from_parameters(d)
 

@@ -368,11 +368,19 @@ def _foil(p: dict[str, float], start: float, end: float) -> Solid:
 @lru_cache(maxsize=CACHED_SOLIDS)
 def _foil_of(chord: float, leading_edge: float, start: float, end: float) -> Solid:
     """:func:`_foil` of these sizes [m]."""
+    return _prism(*_foil_section(chord, leading_edge), "xz", start, end)
+
+
+@lru_cache(maxsize=64)
+def _foil_section(chord: float, leading_edge: float) -> tuple[np.ndarray, np.ndarray]:
+    """The foil's lower and upper chains (x, z) [m] (read-only: shared by its lengths)."""
     s = 0.5 * (1.0 - np.cos(np.linspace(np.pi, 0.0, FOIL_STATIONS + 1)))  # x/c, TE to LE
     half = chord * naca_half_thickness(s, 0.22)
     half[[0, -1]] = 0.0  # pointed trailing and leading edges
     x = leading_edge - chord * s
-    return _prism(np.column_stack([x, -half]), np.column_stack([x, half]), "xz", start, end)
+    lower, upper = np.column_stack([x, -half]), np.column_stack([x, half])
+    lower.flags.writeable = upper.flags.writeable = False
+    return lower, upper
 
 
 def _tip_plate(p: dict[str, float]) -> Solid:
