@@ -203,7 +203,8 @@ def fin_models(params: Mapping[str, float], prefix: str = "", side: str = "left"
     s = 1.0 if side == "left" else -1.0
     inertials = link_inertials(dict(p))
     for link, i in inertials.items():
-        if not (i.mass > 0 and np.isfinite(i.inertia).all() and np.isfinite(i.com).all()):
+        # a NaN or an infinity anywhere makes the sum non-finite
+        if not (i.mass > 0 and math.isfinite(i.com.sum() + i.inertia.sum())):
             raise FinValueError(f"the design parameters give link {link} no valid mass "
                                 f"properties (mass {i.mass:g} kg): its parts are degenerate; "
                                 f"check the part sizes")
