@@ -20,6 +20,7 @@ import trimesh
 from trimesh.exchange.stl import export_stl
 
 from ..errors import FinValueError
+from .prisms import prism_integrals, section_moments
 
 #: Facets around a cylinder, stations along each side of the NACA section and along the tip plate,
 #: subdivisions of the icospheres: the mesh resolution (not dimensions).
@@ -51,14 +52,40 @@ class Solid:
     """A closed triangle mesh as arrays: vertices (n, 3) [m] on the :data:`GRID`, faces (m, 3)
     wound outward (read-only: a solid may be shared by several parts). ``pieces``: the solids
     it joins (:func:`_join`), else None; ``integrals``: its volume integrals once computed
-    (:func:`~.inertials.solid_integrals`)."""
+    (:func:`~.inertials.solid_integrals`). A solid made by :meth:`lazy` knows its integrals
+    and builds its mesh when first read."""
 
-    __slots__ = ("vertices", "faces", "pieces", "integrals")
+    __slots__ = ("_vertices", "_faces", "_make", "pieces", "integrals")
 
     def __init__(self, vertices: np.ndarray, faces: np.ndarray, pieces: tuple | None = None):
         vertices.flags.writeable = False
         faces.flags.writeable = False
-        self.vertices, self.faces, self.pieces, self.integrals = vertices, faces, pieces, None
+        self._vertices, self._faces, self._make = vertices, faces, None
+        self.pieces, self.integrals = pieces, None
+
+    @classmethod
+    def lazy(cls, make, integrals: np.ndarray) -> "Solid":
+        """The solid ``make()`` returns, its volume ``integrals`` (10,) known without it: the
+        mesh is made when its vertices or faces are first read."""
+        self = cls.__new__(cls)
+        self._vertices = self._faces = None
+        self._make, self.pieces, self.integrals = make, None, integrals
+        return self
+
+    def _built(self) -> None:
+        if self._vertices is None:
+            solid = self._make()
+            self._vertices, self._faces, self._make = solid.vertices, solid.faces, None
+
+    @property
+    def vertices(self) -> np.ndarray:
+        self._built()
+        return self._vertices
+
+    @property
+    def faces(self) -> np.ndarray:
+        self._built()
+        return self._faces
 
     def __iter__(self):
         return iter((self.vertices, self.faces))
@@ -157,12 +184,69 @@ def _icosphere(radius: float) -> tuple[np.ndarray, np.ndarray]:
 CACHED_SOLIDS = 2048
 
 
+def _on_grid(x):
+    """Coordinates rounded to the :data:`GRID`, as :func:`_closed` rounds a mesh's."""
+    return np.round(np.asarray(x, dtype=float) / GRID) * GRID + 0.0
+
+
+def _on_grid_1(x: float) -> float:
+    """:func:`_on_grid` of one coordinate (the same halves-to-even rounding)."""
+    return round(x / GRID) * GRID + 0.0
+
+
+#: The coordinates (0 x, 1 y, 2 z) that _ONTO takes a primitive's x, y and z onto.
+_ONTO_AXES = {a: tuple(int(np.flatnonzero(m[:, k])[0]) for k in range(3))
+              for a, m in _ONTO.items()}
+
+
+@lru_cache(maxsize=64)
+def _rim(sections: int) -> tuple[np.ndarray, np.ndarray]:
+    """The top-cap rim vertices of the unit cylinder and annulus (:func:`_unit`), in order
+    around the axis: (cylinder rim (n,), annulus outer rim, annulus inner rim) indices."""
+    rims = []
+    for kind, radii in (("cylinder", (1.0,)), ("annulus", (2.0, 1.0))):
+        v, _ = _unit(kind, sections)
+        r = np.hypot(v[:, 0], v[:, 1])
+        for radius in radii:
+            idx = np.flatnonzero((v[:, 2] > 0.0) & (np.abs(r - radius) < 1e-9))
+            rims.append(idx[np.argsort(np.arctan2(v[idx, 1], v[idx, 0]))])
+    return tuple(rims)
+
+
+@lru_cache(maxsize=CACHED_SOLIDS)
+def _tube_section(radius: float, bore: float) -> tuple[float, ...]:
+    """The :func:`~.prisms.section_moments` of a tube's (or cylinder's) cross-section, its
+    vertices as :func:`_revolved` scales them and :func:`_closed` rounds them."""
+    cylinder, outer, inner = _rim(CYLINDER_SECTIONS)
+    if bore <= 0.0:
+        v, _ = _unit("cylinder", CYLINDER_SECTIONS)
+        return section_moments(*(_on_grid(v[cylinder, k] * float(radius)) for k in (0, 1)))
+    v, _ = _unit("annulus", CYLINDER_SECTIONS)
+    out = section_moments(*(_on_grid(v[outer, k] * (float(radius) / 2.0)) for k in (0, 1)))
+    hole = section_moments(*(_on_grid(v[inner, k] * float(bore)) for k in (0, 1)))
+    return tuple(a - b for a, b in zip(out, hole))
+
+
 @lru_cache(maxsize=CACHED_SOLIDS)
 def _tube(axis: str, start: float, end: float, radius: float, bore: float = 0.0) -> Solid:
-    """A cylinder (``bore`` = 0) or a tube on a coordinate axis, from ``start`` to ``end``."""
-    v, f = _revolved(radius, end - start, bore if bore > 0.0 else 0.0)
-    vertices = (v + [0.0, 0.0, 0.5 * (start + end)]) @ _ONTO[axis].T
-    return _closed(vertices, f, outward=True)  # a proper rotation of an outward primitive
+    """A cylinder (``bore`` = 0) or a tube on a coordinate axis, from ``start`` to ``end``;
+    its integrals from its section (a prism), its mesh made when read."""
+    bore = bore if bore > 0.0 else 0.0
+
+    def make() -> Solid:
+        v, f = _revolved(radius, end - start, bore)
+        vertices = (v + [0.0, 0.0, 0.5 * (start + end)]) @ _ONTO[axis].T
+        return _closed(vertices, f, outward=True)  # a proper rotation of an outward primitive
+
+    half = abs(float(end - start)) / 2.0
+    small = min(radius - bore, half, radius * math.sin(math.pi / CYLINDER_SECTIONS))
+    if small < FEATURE or 0.0 < bore < FEATURE:
+        return make()  # trimesh's own primitive (merged vertices): integrated as a mesh
+    mid = 0.5 * (start + end)
+    w0, w1 = _on_grid_1(-half + mid), _on_grid_1(half + mid)
+    # the primitive's (x, y, z) onto the axis: z along it, (x, y) as _ONTO permutes them
+    return Solid.lazy(make, prism_integrals(_tube_section(radius, bore), w0, w1,
+                                            _ONTO_AXES[axis]))
 
 
 def _box(lower: tuple[float, float, float], upper: tuple[float, float, float]) -> Solid:
@@ -176,6 +260,23 @@ def _box_of(x0: float, y0: float, z0: float, x1: float, y1: float, z1: float) ->
     lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
     v, f = _unit("box", 0)
     return _closed(v * (hi - lo) + 0.5 * (lo + hi), f, outward=bool(np.all(hi > lo)))
+
+
+def _boxes(lower: np.ndarray, upper: np.ndarray) -> tuple[list[Solid], Solid]:
+    """:func:`_box` of each row of corners (k, 3) [m], bit for bit, in one pass of array
+    operations; and the boxes but the first :func:`_join`-ed (each box's vertices a view of
+    the joined solid's)."""
+    lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+    if not np.all(hi > lo):
+        boxes = [_box(tuple(a), tuple(b)) for a, b in zip(lo.tolist(), hi.tolist())]
+        return boxes, _join(boxes[1:])
+    v, f = _unit("box", 0)
+    vertices = v[None] * (hi - lo)[:, None] + (0.5 * (lo + hi))[:, None]
+    vertices = np.round(vertices / GRID) * GRID + 0.0
+    boxes = [Solid(b, f) for b in vertices]
+    rest = len(boxes) - 1
+    faces = (f[None] + len(v) * np.arange(rest)[:, None, None]).reshape(-1, 3)
+    return boxes, Solid(vertices[1:].reshape(-1, 3), faces, tuple(boxes[1:]))
 
 
 @lru_cache(maxsize=CACHED_SOLIDS)
@@ -195,18 +296,35 @@ def _prism(lower: np.ndarray, upper: np.ndarray, plane: str, start: float,
 
     The section lies in ``plane`` (two axis names, "uv") between the chains ``lower`` and
     ``upper`` ((n, 2) points (u, v) at the same increasing u, lower v < upper v); where both chains
-    meet (equal points, e.g. a pointed leading edge) they share a vertex.
+    meet (equal points, e.g. a pointed leading edge) they share a vertex. Its integrals come
+    from its section (the mesh is this prism exactly: rounded coordinate by coordinate); its
+    mesh is made when read.
     """
     shared = np.all(lower == upper, axis=1)
     own, faces = _prism_faces(tuple(shared.tolist()))
     uv = np.vstack([lower, upper[own]])  # counter-clockwise: along lower, back along upper
     m = len(uv)
-    vertices = np.zeros((2 * m, 3))
     depth = 3 - _AXIS[plane[0]] - _AXIS[plane[1]]
-    for k, axis in enumerate(plane):
-        vertices[:, _AXIS[axis]] = np.tile(uv[:, k], 2)
-    vertices[:, depth] = np.repeat([start, end], m)
-    return _closed(vertices, faces)
+
+    def make() -> Solid:
+        vertices = np.zeros((2 * m, 3))
+        for k, axis in enumerate(plane):
+            vertices[:, _AXIS[axis]] = np.tile(uv[:, k], 2)
+        vertices[:, depth] = np.repeat([start, end], m)
+        return _closed(vertices, faces)
+
+    uv = np.ascontiguousarray(uv, dtype=float)
+    moments = _loop_moments(uv.tobytes())
+    return Solid.lazy(make, prism_integrals(moments, _on_grid_1(start), _on_grid_1(end),
+                                            (_AXIS[plane[0]], _AXIS[plane[1]], depth)))
+
+
+@lru_cache(maxsize=CACHED_SOLIDS)
+def _loop_moments(uv: bytes) -> tuple[float, ...]:
+    """The :func:`~.prisms.section_moments` of a section loop (its (m, 2) points' bytes), on
+    the :data:`GRID` (a section swept to other lengths is integrated once)."""
+    section = _on_grid(np.frombuffer(uv).reshape(-1, 2))
+    return section_moments(section[:, 0], section[:, 1])
 
 
 @lru_cache(maxsize=64)
@@ -250,11 +368,19 @@ def _foil(p: dict[str, float], start: float, end: float) -> Solid:
 @lru_cache(maxsize=CACHED_SOLIDS)
 def _foil_of(chord: float, leading_edge: float, start: float, end: float) -> Solid:
     """:func:`_foil` of these sizes [m]."""
+    return _prism(*_foil_section(chord, leading_edge), "xz", start, end)
+
+
+@lru_cache(maxsize=64)
+def _foil_section(chord: float, leading_edge: float) -> tuple[np.ndarray, np.ndarray]:
+    """The foil's lower and upper chains (x, z) [m] (read-only: shared by its lengths)."""
     s = 0.5 * (1.0 - np.cos(np.linspace(np.pi, 0.0, FOIL_STATIONS + 1)))  # x/c, TE to LE
     half = chord * naca_half_thickness(s, 0.22)
     half[[0, -1]] = 0.0  # pointed trailing and leading edges
     x = leading_edge - chord * s
-    return _prism(np.column_stack([x, -half]), np.column_stack([x, half]), "xz", start, end)
+    lower, upper = np.column_stack([x, -half]), np.column_stack([x, half])
+    lower.flags.writeable = upper.flags.writeable = False
+    return lower, upper
 
 
 def _tip_plate(p: dict[str, float]) -> Solid:
@@ -296,12 +422,13 @@ def _sheet_solids(leading_edge: float, sheet_width: float, petg_thickness: float
     x0, x1 = leading_edge - sheet_width, leading_edge
     t, rib = 0.5 * petg_thickness, rib_size
     count = max(1, int(length / rib_pitch))
-    ribs = []
+    lower, upper = [(x0, 0.0, -t)], [(x1, length, t)]  # the sheet, then the ribs
     for k in range(count):
         yc = (k + 0.5) * length / count
-        ribs.append(_box((x0, yc - 0.5 * rib, t), (x1, yc + 0.5 * rib, t + rib)))
-        ribs.append(_box((x0, yc - 0.5 * rib, -t - rib), (x1, yc + 0.5 * rib, -t)))
-    return _box((x0, 0.0, -t), (x1, length, t)), _join(ribs)
+        lower += [(x0, yc - 0.5 * rib, t), (x0, yc - 0.5 * rib, -t - rib)]
+        upper += [(x1, yc + 0.5 * rib, t + rib), (x1, yc + 0.5 * rib, -t)]
+    boxes, ribs = _boxes(np.array(lower), np.array(upper))
+    return boxes[0], ribs
 
 
 def _join(solids: list[Solid]) -> Solid:
