@@ -195,6 +195,7 @@ def test_trajectories_and_sweeps_carry_the_body_clearance():
                 fin.solve(float(t1[a]), float(t1[b]), float(psi[c]))
 
 
+@pytest.mark.slow
 def test_the_readme_reports_what_the_limit_does_to_the_tip_cloud():
     """The numbers of the "The body as a limit" paragraph (docs/simulate.md), computed."""
     from pathlib import Path

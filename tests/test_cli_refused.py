@@ -122,6 +122,7 @@ def test_an_oversized_csv_field_is_one_line(tmp_path):
 
 
 # -- options that do not apply ----------------------------------------------------------------------
+@pytest.mark.slow
 def test_options_that_do_not_apply_are_refused(tmp_path):
     sig = _signal(tmp_path, [(round(0.1 * i, 1), 10 * (i % 3), 2) for i in range(20)])
     out = tmp_path / "out"

@@ -79,6 +79,7 @@ def _peak_rss(args: list[str], cwd: Path) -> int:
     return usage.ru_maxrss * 1024
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command, out", [("power", "--csv"), ("commands", "--out")])
 def test_a_long_signal_costs_under_1_kB_per_sample(tmp_path, command, out):
     # 10^4 and 6 x 10^4 samples: 11 kB per sample, what it cost before, would be 550 MB more

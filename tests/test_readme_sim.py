@@ -40,6 +40,7 @@ def test_python_snippet_runs_verbatim(index):
     assert snippet.extras == ({"sim"} if index < 2 else set())
 
 
+@pytest.mark.slow
 def test_the_robot_view_command_starts_and_stops():
     (command,) = [line.split("#")[0].strip() for block in _blocks("bash")
                   for line in block.splitlines() if line.strip()]

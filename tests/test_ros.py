@@ -192,6 +192,7 @@ def _servos(names, values):
                                               for v in values]}
 
 
+@pytest.mark.slow
 def test_node_in_a_ros_graph_solves_every_message_at_200_hz(tmp_path):
     _require_graph()
     fin = fk.load()
@@ -254,6 +255,7 @@ def test_node_in_a_ros_graph_solves_every_message_at_200_hz(tmp_path):
     assert f"published {len(good)} joint_states, skipped {len(messages) - len(good)}" in log
 
 
+@pytest.mark.slow
 def test_node_in_a_ros_graph_solves_the_manta(tmp_path):
     _require_graph()
     robot = fk.load_robot()

@@ -50,6 +50,7 @@ def test_resume_gives_the_uninterrupted_front(tmp_path):
     assert sorted(rows) == sorted(list(csv.reader(open(whole_dir / RESULTS)))[1:])
 
 
+@pytest.mark.slow
 def test_a_cluster_gives_the_local_front_byte_for_byte(tmp_path):
     distributed = pytest.importorskip("distributed")
     local, local_dir = _run(tmp_path, LocalProcesses(2), name="local")
@@ -62,6 +63,7 @@ def test_a_cluster_gives_the_local_front_byte_for_byte(tmp_path):
     assert len(local.front) > 3
 
 
+@pytest.mark.slow
 def test_a_dead_worker_costs_only_its_batch(tmp_path):
     marker = tmp_path / "died"
     backend = LocalProcesses(2)
@@ -73,6 +75,7 @@ def test_a_dead_worker_costs_only_its_batch(tmp_path):
     assert len(r.rows) == 160 and r.evaluated == 160
 
 
+@pytest.mark.slow
 def test_a_dead_dask_worker_costs_only_its_batch(tmp_path):
     distributed = pytest.importorskip("distributed")
     marker = tmp_path / "died"
@@ -115,6 +118,7 @@ def test_bad_space_is_one_line_exit_2_and_nothing_written(tmp_path, space, messa
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_unknown_objective_and_unreachable_scheduler_are_refused(tmp_path):
     out = tmp_path / "out"
     res = _cli("--objectives", "thrust_per_Wh", "--budget", "8", "--out", str(out),
@@ -160,6 +164,7 @@ def test_non_dominated_equals_the_pairwise_definition():
             assert non_dominated(F) == brute
 
 
+@pytest.mark.slow
 def test_the_command_writes_its_folder_and_resumes_from_it(tmp_path):
     out = tmp_path / "s"
     args = ("--budget", "16", "--pop", "8", "--workers", "1", "--seed", "0", "--out", str(out))

@@ -152,6 +152,7 @@ def _run_all(ramp, specs) -> list[tuple[_Run, str, str]]:
     return sorted(done, key=lambda d: d[0].index)
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_the_stream_and_tells_the_servos_to_hold_or_go_limp(inputs, cpu_load):
     ramp, specs = inputs
     lateness, gap, after = [], [], []

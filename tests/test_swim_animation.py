@@ -256,6 +256,7 @@ def test_ctrl_c_while_the_page_is_made_exits_130_and_writes_nothing(tmp_path):
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_the_page_plays_in_headless_chromium(tmp_path):
     require_chromium()
@@ -271,6 +272,7 @@ def test_the_page_plays_in_headless_chromium(tmp_path):
     assert drawn.mean() > 0.02  # the robot, the grid and the key, not a blank page
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_a_still_late_in_the_run_shows_the_trail(robot, swimmer, run, tmp_path):
     require_chromium()

@@ -74,6 +74,7 @@ def test_secant_says_when_the_target_is_out_of_reach():
 
 
 # -- the command -----------------------------------------------------------------------------
+@pytest.mark.slow
 def test_swim_claims_writes_its_files_with_matched_runs(tmp_path):
     out = tmp_path / "claims"
     p = _cli(*SHORT, "--out", str(out))
@@ -108,13 +109,20 @@ def test_swim_claims_writes_its_files_with_matched_runs(tmp_path):
             assert c["verdict"] == sc.UNTESTED
     rise = next(c for c in doc["claims"] if c["id"] == "emergence")
     if rise["values"]:
-        # the times of real rises from rest, within what was swum
+        # the times of real rises from rest, within what was swum; a fin that had not risen
+        # (or broke a servo limit first) has its time swum as a bound
         for key in ("2dof", "3dof"):
             t = runs[f"rise_{key}"]
-            assert rise["values"][key] == t["rise_time_s"]
-            assert 0.0 < t["rise_time_s"] <= t["rise_swum_s"] <= doc["rise_limit_s"]
+            if rise["values"].get("bound") == key:
+                assert rise["values"][key] == t["rise_swum_s"]
+                assert t["rise_time_s"] is None or "rise_limit_broken" in t
+                assert "more than" in rise["measured"]
+            else:
+                assert rise["values"][key] == t["rise_time_s"]
+                assert 0.0 < t["rise_time_s"] <= t["rise_swum_s"] <= doc["rise_limit_s"]
     else:
-        assert any(runs[f"rise_{key}"].get("rise_time_s") is None for key in ("2dof", "3dof"))
+        assert any(runs[f"rise_{key}"].get("rise_time_s") is None
+                   or "rise_limit_broken" in runs[f"rise_{key}"] for key in ("2dof", "3dof"))
     # the turns compared at the same electrical power, scale by scale
     turns = runs["turns"]
     if doc["claims"][4]["like_for_like"]:

@@ -76,6 +76,7 @@ def test_the_fin_is_drawn_where_the_camera_puts_it(fin, tmp_path):
     assert overlap > 0.9
 
 
+@pytest.mark.slow
 def test_the_offline_animation_plays(tmp_path):
     w, h = 900, 600
     page = tmp_path / "scenario2.html"
@@ -110,6 +111,7 @@ def test_the_live_viewer_draws_the_fin(fin, tmp_path):
     assert overlap > 0.9
 
 
+@pytest.mark.slow
 def test_snapshot_writes_the_picture(tmp_path):
     out = _cli("snapshot", "--alpha", "30", "--beta", "20", "--k", "0.4", "--size", "600x400",
                "--out", str(tmp_path / "s.png"), "--html", str(tmp_path / "s.html"))
@@ -120,6 +122,7 @@ def test_snapshot_writes_the_picture(tmp_path):
     assert (tmp_path / "s.html").stat().st_size > 100_000
 
 
+@pytest.mark.slow
 def test_the_readme_picture_is_what_its_command_draws(tmp_path):
     assert README_PNG.is_file(), f"{README_PNG} is missing"
     out = _cli(*README_COMMAND, str(tmp_path / "fin.png"))

@@ -30,7 +30,7 @@ does better") is :data:`HOLDS`, :data:`PARTLY` or :data:`FAILS` respectively.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..errors import FinValueError
 from ..verdicts import FAILS, HOLDS, PARTLY, Claim, borderline
@@ -145,16 +145,16 @@ class Bench:
 
     def measure(self, k: float, alpha_scale: float = 1.0, beta_scale: float = 1.0,
                 scale: tuple[float, float] = (1.0, 1.0), beta_bias: float = 0.0,
-                duration: float | None = None):
+                duration: float | None = None, check_torques: bool = True):
         """The :class:`SwimSummary` of the CPG (0.15 Hz, 60 deg, 25 deg) with flap share k, its
         α and β scaled, β offset by ``beta_bias`` [rad], each fin scaled, from rest (limits
-        checked), for ``duration`` [s] (default the bench's); the run itself is kept as
-        :attr:`last`."""
+        checked; the servos' torques unless ``check_torques`` is false), for ``duration`` [s]
+        (default the bench's); the run itself is kept as :attr:`last`."""
         duration = self.duration if duration is None else duration
         from ..dynamics.cycles import cpg_cycles
         from .gait import Gait, prescribe
         from .measures import summarize
-        from .servo_limits import check_torques
+        from .servo_limits import check_torques as check
         m = cpg_cycles(samples_per_cycle=max(16, round(self.rate / 0.15)))
         if (alpha_scale, beta_scale) != (1.0, 1.0):
             m = m.scaled(alpha_scale, beta_scale)
@@ -165,7 +165,8 @@ class Bench:
         gait = Gait(m, k, scale)
         fins = prescribe(self.robot, self.swimmer.model, gait, self.rate, duration)
         run = self.swimmer.run(gait, duration, self.rate, fins=fins)
-        check_torques(run, self.servos, self.wire)
+        if check_torques:
+            check(run, self.servos, self.wire)
         self.runs += 1
         self.last = run
         return summarize(run, self.servos, self.wire)
@@ -221,6 +222,8 @@ def swim_claims(duration: float = 14.0, rate: float = 100.0, model: str = "blade
     """Every claim (see the module's text) from runs of ``duration`` [s] at ``rate`` [Hz] (the
     rises up to ``rise_limit`` [s]); ``log(text)`` hears each stage. Speeds are compared by
     magnitude (the CPG may swim backwards: its sign is in the runs). Returns {"claims": [Claim], "runs": {...}, ...}."""
+    from ..errors import LimitError
+    from .servo_limits import check_torques
     say = log or (lambda s: None)
     b = Bench(duration, rate, model)
     runs = {}
@@ -299,7 +302,7 @@ def swim_claims(duration: float = 14.0, rate: float = 100.0, model: str = "blade
     rsubj = (f"CPG 0.15 Hz, β x {RISE_BETA_SCALE:g} + {math.degrees(RISE_BIAS):g} deg (2-DoF "
              f"full flap); 3-DoF k = {K3:g}, α x {a_e:.3f}")
     period = 1.0 / 0.15
-    times = {}
+    times, broken, swum = {}, {}, {}
     for label, k, a, climb in (("2dof", 1.0, 1.0, c2e), ("3dof", K3, a_e, c3e[a_e])):
         if not climb > 0 or RISE_HEIGHT / climb > rise_limit:
             continue    # it does not climb, or not fast enough to reach the height in time
@@ -310,31 +313,56 @@ def swim_claims(duration: float = 14.0, rate: float = 100.0, model: str = "blade
         while True:
             T = min(T, rise_limit)
             say(f"emergence: the {label[0]}-DoF fin rising {RISE_HEIGHT:g} m (up to {T:.0f} s)")
-            r = b.measure(k, a, RISE_BETA_SCALE, beta_bias=RISE_BIAS, duration=T)
+            r = b.measure(k, a, RISE_BETA_SCALE, beta_bias=RISE_BIAS, duration=T,
+                          check_torques=False)
+            try:
+                check_torques(b.last, b.servos, b.wire)
+            except LimitError as e:
+                # a torque past its limit before the rise (a longer run swims the same start)
+                if r.rise_time is None or b.last.t[e.sample] <= r.rise_time:
+                    broken[label] = str(e)
+                    break
             if r.rise_time is not None or T >= rise_limit:
                 break
             z, half = b.last.position[:, 2], b.last.t.size // 2
             late = (z[-1] - z[half]) / (b.last.t[-1] - b.last.t[half])
             more = 1.3 * (RISE_HEIGHT - (z[-1] - z[0])) / late if late > 0 else T
             T = period * math.ceil((T + max(more, 0.25 * T)) / period)
-        runs[f"rise_{label}"]["rise_swum_s"] = T
+        runs[f"rise_{label}"]["rise_swum_s"] = swum[label] = T
         runs[f"rise_{label}"]["rise_time_s"] = r.rise_time
-        if r.rise_time is not None:
+        if label in broken:
+            runs[f"rise_{label}"]["rise_limit_broken"] = broken[label]
+        elif r.rise_time is not None:
             times[label] = r.rise_time
     rise_note = (f"{note_e}; climb rate over the short runs: 2-DoF {c2e:.3g} m/s, 3-DoF "
                  f"{c3e[a_e]:.3g} m/s; {RISE_WHY}")
+    why = {x: (f"breaks a servo limit before it has risen {RISE_HEIGHT:g} m ({broken[x]})"
+               if x in broken else f"has not risen {RISE_HEIGHT:g} m after {swum[x]:.0f} s"
+               if x in swum else "does not climb fast enough to be swum")
+           for x in ("2dof", "3dof") if x not in times}
+    what = (f"time to rise {RISE_HEIGHT:g} m from rest within the servo limits at the same "
+            f"electrical power ({e2.electrical:.3g} W)")
     if len(times) == 2:
-        claims.append(_row(
-            "emergence", HOVER, f"time to rise {RISE_HEIGHT:g} m from rest at the same "
-            f"electrical power ({e2.electrical:.3g} W)", "s", times["2dof"], times["3dof"],
-            False, rsubj, lfl_e, rise_note))
+        claims.append(_row("emergence", HOVER, what, "s", times["2dof"], times["3dof"], False,
+                           rsubj, lfl_e, rise_note))
+    elif len(times) == 1 and all(x in swum for x in why) and max(
+            times.values()) < min(swum[x] for x in why):
+        # one fin rose and the other had not by the time swum: that time is a lower bound on
+        # its rise, so r is an upper bound (or a lower one) and the outcome is decided by it
+        (x,) = why
+        v = {**times, x: swum[x]}
+        bound = (f"the {x[0]}-DoF fin {why[x]}, so its time is more than {swum[x]:.0f} s and "
+                 f"r is {'an upper' if x == '2dof' else 'a lower'} bound")
+        c = _row("emergence", HOVER, what, "s", v["2dof"], v["3dof"], False, rsubj, lfl_e,
+                 f"{bound}; {rise_note}")
+        c.values["bound"] = x
+        claims.append(replace(c, measured=c.measured.replace(
+            f"{x[0]}-DoF {v[x]:.4g} s", f"{x[0]}-DoF more than {v[x]:.4g} s")))
     else:
-        which = [f"{x[0]}-DoF" for x in ("2dof", "3dof") if x not in times]
-        which = (f"the {which[0]} fin does not" if len(which) == 1 else "neither fin does")
         claims.append(Claim(
             id="emergence", source="§4", subject=rsubj, paper=HOVER,
-            measured=f"{which} rise {RISE_HEIGHT:g} m from rest within {rise_limit:g} s",
-            values={}, rule=RULE, verdict=UNTESTED, note=rise_note))
+            measured="; ".join(f"the {x[0]}-DoF fin {w}" for x, w in why.items()), values={},
+            rule=RULE, verdict=UNTESTED, note=rise_note))
     say("turning: one fin scaled down, the 3-DoF fin at the 2-DoF's power")
     turns, best, notes, lfl_t = {}, {}, [], True
     for sc in TURN_SCALES:
@@ -413,5 +441,5 @@ def verdict_lines(result: dict) -> list[str]:
             out.append(f"{c.id:<{w}}  3-DoF {v['outcome']:<5}  {c.verdict:<13}  2-DoF "
                        f"{v['2dof']:.4g}, 3-DoF {v['3dof']:.4g} {v['unit']}, r = {v['ratio']:.3f}")
         else:
-            out.append(f"{c.id:<{w}}  {'':<11}  {c.verdict:<13}  cannot be tested with this model")
+            out.append(f"{c.id:<{w}}  {'':<11}  {c.verdict:<13}  {c.measured}")
     return out
