@@ -99,14 +99,20 @@ class Fin:
         from .description.model import fin_models
         from .description.parameters import resolve_parameters
         p = resolve_parameters(params)
-        parts = fin_models(p, prefix, side)
+        return cls._from_models(fin_models(p, prefix, side), p, prefix, side, "parameters")
+
+    @classmethod
+    def _from_models(cls, parts, p: dict[str, float], prefix: str, side: str,
+                     kind: str) -> "Fin":
+        """The fin of :class:`~.description.model.FinModels` ``parts`` built from design ``p``
+        (``kind``: what the models are, for :attr:`key`: "parameters" for the fin alone)."""
         self = cls.__new__(cls)
         self._urdf_xml = None
         self.urdf_path = None
         self.prefix = prefix
         self.params = p
         self.side = side
-        self.key = ("parameters", prefix, side, tuple(sorted(p.items())))
+        self.key = (kind, prefix, side, tuple(sorted(p.items())))
         self._source = "the fin's parameters"
         self.model, self.open_model, self.ball = parts.model, parts.open_model, parts.ball
         self._data = ThreadData(self.model)  # shared with the body clearance
@@ -124,6 +130,10 @@ class Fin:
         """The fin's URDF text (a fin built from parameters: the xacro rendered with them and
         their inertials, when first read)."""
         if self._urdf_xml is None:
+            if self.key[0] != "parameters":
+                raise FinValueError(f"fin {self.prefix!r} of a robot built from its parameters "
+                                    f"has no URDF text (urdf/manta.urdf.xacro takes no design "
+                                    f"args)")
             from .description.generate import render_variant
             self._urdf_xml = render_variant(self.params, {"prefix": self.prefix,
                                                           "side": self.side})
@@ -185,6 +195,9 @@ class Fin:
         """Pickled as its URDF text, prefix and source path: the other side builds the same
         fin (the same model, so the same results bit for bit); per-thread data is not sent. A fin
         built from its parameters is pickled as them and built from them again."""
+        if self.params is not None and self.key[0] == "robot parameters":
+            from .robot import _rebuild_robot_fin
+            return _rebuild_robot_fin, (dict(self.params), self.side)
         if self.params is not None:
             return _rebuild_fin_from_parameters, (dict(self.params), self.prefix, self.side)
         return _rebuild_fin, (self.urdf_xml, self.prefix, self.urdf_path)

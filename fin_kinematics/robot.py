@@ -20,6 +20,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 
 from .description.urdf import read_urdf
 from .errors import FinValueError
@@ -77,16 +78,71 @@ class Robot:
 
     def __init__(self, urdf_xml: str, *, urdf_path: Path | None = None,
                  prefixes: tuple[str, str] = ("left_", "right_")):
-        self.urdf_xml = urdf_xml
+        self._urdf_xml = urdf_xml
         self.urdf_path = urdf_path
+        self.params = None
         self.left = Fin(urdf_xml, prefix=prefixes[0], urdf_path=urdf_path)
         self.right = Fin(urdf_xml, prefix=prefixes[1], urdf_path=urdf_path)
         self.model = self.left.model
         self._neutral = self.left.configuration()
+        self._swimming = None
+
+    @classmethod
+    def from_parameters(cls, params: dict[str, float] | None = None) -> "Robot":
+        """The manta of design ``params`` (names of ``urdf/fin_parameters.xacro`` without
+        ``fin_``, SI; both fins and the hull), built straight from them: the packaged manta's
+        tree with the numbers set (:func:`~.description.model.robot_models`), no xacro rendered.
+        ``tests/test_robot.py`` holds it equal to ``urdf/manta.urdf`` at the defaults and to the
+        manta xacro rendered with other parameters."""
+        from .description.model import ROBOT_PREFIXES, robot_models
+        from .description.parameters import resolve_parameters
+        p = resolve_parameters(params)
+        parts = robot_models(p)
+        self = cls.__new__(cls)
+        self._urdf_xml = None
+        self.urdf_path = None
+        self.params = p
+        self.left, self.right = (Fin._from_models(parts.fins[side], p, ROBOT_PREFIXES[side],
+                                                  side, "robot parameters") for side in SIDES)
+        self.model = self.left.model
+        self._neutral = self.left.configuration()
+        self._swimming = swimming_models(parts.open_model, parts.floating_model,
+                                         self._spins())
+        return self
+
+    def __reduce__(self):
+        """Pickled as its URDF text (or its parameters) and built again on the other side."""
+        if self.params is not None:
+            return Robot.from_parameters, (dict(self.params),)
+        return _rebuild_robot, (self._urdf_xml, self.urdf_path,
+                                (self.left.prefix, self.right.prefix))
+
+    @property
+    def urdf_xml(self) -> str:
+        """The robot's URDF text (a robot built from its parameters has none: the manta xacro
+        takes no design args)."""
+        if self._urdf_xml is None:
+            raise FinValueError("a robot built from its parameters has no URDF text "
+                                "(urdf/manta.urdf.xacro takes no design args)")
+        return self._urdf_xml
 
     @property
     def fins(self) -> dict[str, Fin]:
         return {"left": self.left, "right": self.right}
+
+    def _spins(self) -> list[str]:
+        return [f.ball.spin_joint for f in (self.left, self.right) if f.ball.spin_joint]
+
+    def swimming_models(self) -> tuple[pin.Model, pin.Model]:
+        """(fixed-base, free-flyer) models for swimming: the open tree (no mimic joints) with
+        the rear links' spins locked at 0, gravity off (see :func:`swimming_models`)."""
+        if self._swimming is None:
+            text = self.urdf_xml
+            self._swimming = swimming_models(pin.buildModelFromXML(text),
+                                             pin.buildModelFromXML(text,
+                                                                   pin.JointModelFreeFlyer()),
+                                             self._spins())
+        return self._swimming
 
     def configuration(self, left_q: np.ndarray, right_q: np.ndarray) -> np.ndarray:
         """The robot's q from each fin's q (each with the other fin at rest)."""
@@ -133,6 +189,33 @@ class Robot:
                                  check_limits=check_limits)
         q = left.q + right.q - self._neutral
         return RobotTrajectory(left, right, q, phase, scales)
+
+
+def swimming_models(fixed: pin.Model, floating: pin.Model, spins: list[str]
+                    ) -> tuple[pin.Model, pin.Model]:
+    """(the fixed-base model, the free-flyer model) of a robot's open tree (no mimic joints),
+    fixed and on a free-flyer root, with the ``spins`` joints locked at 0 and no gravity; the
+    free-flyer's joints after the root are the fixed one's."""
+    models = []
+    for full in (fixed, floating):
+        lock = [full.getJointId(n) for n in spins if full.existJointName(n)]
+        m = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full.copy()
+        m.gravity.linear = np.zeros(3)
+        models.append(m)
+    fixed, free = models
+    if list(fixed.names)[1:] != list(free.names)[2:]:
+        raise FinValueError("the fixed and floating models' joints differ")  # pragma: no cover
+    return fixed, free
+
+
+def _rebuild_robot(urdf_xml: str, urdf_path: Path | None, prefixes: tuple[str, str]) -> "Robot":
+    """A :class:`Robot` from its pickle (:meth:`Robot.__reduce__`)."""
+    return Robot(urdf_xml, urdf_path=urdf_path, prefixes=prefixes)
+
+
+def _rebuild_robot_fin(params: dict, side: str) -> Fin:
+    """A fin of a robot built from parameters, from its pickle (:meth:`Fin.__reduce__`)."""
+    return Robot.from_parameters(params).fins[side]
 
 
 def load_robot(urdf: str | Path | None = None) -> Robot:

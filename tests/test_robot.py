@@ -169,3 +169,103 @@ def test_mujoco_holds_both_fins_and_nothing_touches_while_swimming(robot):
         assert d.ncon == 0, (i, fsim.contacts(m, d))
         np.testing.assert_allclose(fsim.site_position(m, d, "right_fin_tip"), swim.right.tip[i],
                                    atol=1e-12)
+
+
+# -- the robot built straight from its parameters ------------------------------------------------
+
+#: Drawn for the random robots: the shapes of test_variant.DRAW and the hull's sizes and mass.
+ROBOT_DRAW = {"body_half_width": (0.08, 0.12), "body_clearance": (0.04, 0.06),
+              "body_half_length": (0.15, 0.25), "body_half_height": (0.03, 0.05),
+              "body_mass": (1.5, 2.5)}
+
+
+def _manta_xacro(params: dict, folder) -> str:
+    """The manta xacro rendered by xacro with ``params`` (SI): a copy of urdf/ whose
+    fin_parameters.xacro holds them and whose fin_inertials.xacro holds their inertials (the
+    manta xacro takes no design args, so its defaults are what changes)."""
+    import re
+
+    import xacro
+
+    from fin_kinematics.description.inertials import write_inertials_xacro
+    from fin_kinematics.paths import URDF_DIR
+    for f in URDF_DIR.glob("*.xacro"):
+        shutil.copy(f, folder / f.name)
+    text = (folder / "fin_parameters.xacro").read_text()
+    for name, value in params.items():
+        text, n = re.subn(rf'(<xacro:property name="fin_{name}" value=")[^"]*(")',
+                          rf"\g<1>{float(value)!r}\g<2>", text)
+        assert n == 1, name
+    (folder / "fin_parameters.xacro").write_text(text)
+    write_inertials_xacro(resolve_parameters(params), folder / "fin_inertials.xacro")
+    return xacro.process_file(str(folder / "manta.urdf.xacro")).toprettyxml(indent="  ")
+
+
+def _within_1e9(a, b):
+    """Every joint placement, frame placement and inertia of ``a`` and ``b`` within 1e-9."""
+    for j in range(a.njoints):
+        assert np.abs(a.jointPlacements[j].homogeneous - b.jointPlacements[j].homogeneous).max() \
+            <= 1e-9, a.names[j]
+        ia, ib = a.inertias[j], b.inertias[j]
+        assert abs(ia.mass - ib.mass) <= 1e-9, a.names[j]
+        assert np.abs(ia.lever - ib.lever).max() <= 1e-9, a.names[j]
+        assert np.abs(ia.inertia - ib.inertia).max() <= 1e-9, a.names[j]
+    for fa, fb in zip(a.frames, b.frames):
+        assert np.abs(fa.placement.homogeneous - fb.placement.homogeneous).max() <= 1e-9, fa.name
+        assert abs(fa.inertia.mass - fb.inertia.mass) <= 1e-9, fa.name
+
+
+def _same_robot(direct: fk.Robot, other: fk.Robot):
+    """Joint by joint, placement by placement, inertia by inertia; the fins' loops, hulls and
+    answers; and the swimming models."""
+    from test_variant import _same_model
+    for a, b in ((direct.model, other.model), (direct.left.open_model, other.left.open_model),
+                 *zip(direct.swimming_models(), other.swimming_models())):
+        _same_model(a, b)
+        _within_1e9(a, b)
+    for side in ("left", "right"):
+        fa, fb = direct.fins[side], other.fins[side]
+        assert (fa.ball.body_a, fa.ball.body_b, fa.ball.spin_joint, fa.ball.max_tilt) == \
+            (fb.ball.body_a, fb.ball.body_b, fb.ball.spin_joint, fb.ball.max_tilt)
+        assert np.array_equal(fa.ball.p_ap, fb.ball.p_ap)
+        assert np.array_equal(fa.ball.p_bq, fb.ball.p_bq)
+        assert [(x.name, x.lower, x.upper) for x in fa.limits] == \
+            [(x.name, x.lower, x.upper) for x in fb.limits]
+        assert np.array_equal(fa.body.center, fb.body.center)
+        assert np.array_equal(fa.body.half, fb.body.half)
+        a = direct.solve((0.3, -0.2, 0.1), check_limits=False)
+        b = other.solve((0.3, -0.2, 0.1), check_limits=False)
+        assert np.abs(a.q - b.q).max() <= 1e-12
+        assert fa.body_clearance(0.3, 0.1) == pytest.approx(fb.body_clearance(0.3, 0.1),
+                                                            abs=1e-12)
+
+
+def test_the_default_parameters_give_the_packaged_robot(robot):
+    _same_robot(fk.Robot.from_parameters(), robot)
+
+
+def test_a_robot_from_parameters_equals_the_rendered_manta_xacro(tmp_path):
+    from test_variant import DRAW
+    rng = np.random.default_rng(5)
+    draw = {**DRAW, **ROBOT_DRAW}
+    for n in range(2):
+        values = {k: float(rng.uniform(lo, hi)) for k, (lo, hi) in draw.items()}
+        folder = tmp_path / f"v{n}"
+        folder.mkdir()
+        other = fk.Robot(_manta_xacro(values, folder))
+        direct = fk.Robot.from_parameters(values)
+        _same_robot(direct, other)
+        # and not the default robot: the check sees a change
+        assert abs(direct.model.inertias[0].mass - fk.load_robot().model.inertias[0].mass) > 1e-3
+
+
+def test_a_robot_from_parameters_pickles_as_its_parameters():
+    import pickle
+    robot = fk.Robot.from_parameters({"L1": 0.11})
+    again = pickle.loads(pickle.dumps(robot))
+    assert again.params == robot.params
+    _within_1e9(again.model, robot.model)
+    fin = pickle.loads(pickle.dumps(robot.right))
+    assert fin.model.njoints == robot.model.njoints and fin.prefix == "right_"
+    with pytest.raises(fk.FinError, match="no URDF text"):
+        robot.urdf_xml

@@ -106,7 +106,8 @@ def clearance_shapes(p: Mapping[str, float], side: str = "left"
 #: The joints whose placements, limits or inertias a variant sets, and the frames it places.
 _JOINTS = ("theta_1", "theta_5", "theta_2", "dz_3", "dz_4", "psi_1", "psi_2", "psi_3",
            *(j for j in LINK_JOINT.values() if j != "universe"))
-_FRAMES = ("fin_mount", *(f + k for f in ("fin_tip", "ball_n", "ball_m") for k in ("_joint", "")))
+_FRAMES = ("fin_mount", "fin_base",
+           *(f + k for f in ("fin_tip", "ball_n", "ball_m") for k in ("_joint", "")))
 
 
 class _Tree(NamedTuple):
@@ -145,12 +146,12 @@ def _numbers(p: Mapping[str, float], s: float, mount: pin.SE3
              ) -> tuple[dict[str, pin.SE3], dict[str, pin.SE3], dict[str, tuple[float, float]]]:
     """(joint placements, frame placements, joint bounds) of design ``p`` on side ``s``."""
     eye = np.eye(3)
-    joints = {"theta_5": mount * pin.SE3(eye, np.array([-p["l0"], 0.0, 0.0]))}
+    joints = {"theta_1": mount, "theta_5": mount * pin.SE3(eye, np.array([-p["l0"], 0.0, 0.0]))}
     for joint, length in (("theta_2", p["L1"]), ("psi_1", p["L1"]), ("psi_2", p["H1"]),
                           ("psi_3", p["H2"])):
         joints[joint] = pin.SE3(eye, np.array([0.0, s * length, 0.0]))
     stud = pin.rpy.rpyToMatrix(0.0, -_PI_2, -s * p["ball_mount_angle"])
-    frames = {}
+    frames = {"fin_mount": mount, "fin_base": mount}
     for frame, R, xyz in (("fin_tip", eye, (0.0, s * p["H3"], 0.0)),
                           ("ball_n", stud, (-p["L2"], 0.0, 0.0)),
                           ("ball_m", stud, (0.0, s * p["L5"], 0.0))):
@@ -167,6 +168,15 @@ def _set_numbers(tree: _Tree, numbers, inertia: dict[str, pin.Inertia]) -> pin.M
     """A copy of the template ``tree``'s model with a variant's :func:`_numbers` and link
     inertias set."""
     model = tree.model.copy()
+    model.inertias[0] = _apply_numbers(model, tree, numbers, inertia)
+    return model
+
+
+def _apply_numbers(model: pin.Model, tree: _Tree, numbers, inertia: dict[str, pin.Inertia]
+                   ) -> pin.Inertia:
+    """Set one fin's :func:`_numbers` and link inertias on ``model`` (its joints and frames at
+    the ids of ``tree``): all but the inertia of the body the fin is mounted on, which gets the
+    fin base's; return that share (in the frame of the joint the base is fixed to)."""
     joint, frame = tree.joints, tree.frames
     placements, frames, bounds = numbers
     model_placements = model.jointPlacements
@@ -184,23 +194,19 @@ def _set_numbers(tree: _Tree, numbers, inertia: dict[str, pin.Inertia]) -> pin.M
         lower[idx_qs[j]], upper[idx_qs[j]] = lo, hi
     model.lowerPositionLimit, model.upperPositionLimit = lower, upper
     inertias = model.inertias
+    base = None
     for link, name in LINK_JOINT.items():
         if name == "universe":
             mount = model_frames[frame["fin_mount"]]
-            inertias[0] = mount.placement.act(inertia[link])
+            base = mount.placement.act(inertia[link])
             mount.inertia = inertia[link]
         else:
             inertias[joint[name]] = inertia[link]
-    return model
+    return base
 
 
-def fin_models(params: Mapping[str, float], prefix: str = "", side: str = "left") -> FinModels:
-    """The fin's models, loop, hull and clearance shapes for design ``params`` (every design
-    parameter, SI, as :func:`~.parameters.resolve_parameters` gives them)."""
-    if side not in ("left", "right"):
-        raise FinValueError(f"side = {side!r} must be 'left' or 'right'")
-    p = params
-    s = 1.0 if side == "left" else -1.0
+def _checked_inertials(p: Mapping[str, float]) -> dict[str, Inertial]:
+    """The LEFT fin's link inertials of design ``p``; degenerate ones raise."""
     inertials = link_inertials(dict(p))
     for link, i in inertials.items():
         # a NaN or an infinity anywhere makes the sum non-finite
@@ -208,10 +214,14 @@ def fin_models(params: Mapping[str, float], prefix: str = "", side: str = "left"
             raise FinValueError(f"the design parameters give link {link} no valid mass "
                                 f"properties (mass {i.mass:g} kg): its parts are degenerate; "
                                 f"check the part sizes")
-    inertia = {link: _inertia(i, s) for link, i in inertials.items()}
-    template, open_template = _template(prefix, side)
-    numbers = _numbers(p, s, template.model.frames[template.frames["fin_mount"]].placement)
-    model, open_model = (_set_numbers(t, numbers, inertia) for t in (template, open_template))
+    return inertials
+
+
+def _fin_parts(p: Mapping[str, float], prefix: str, side: str, model: pin.Model,
+               open_model: pin.Model, inertials: dict[str, Inertial]) -> FinModels:
+    """The :class:`FinModels` of a fin ``prefix`` whose numbers are set on ``model`` and
+    ``open_model`` (its loop, hull, clearance boxes and mimics from ``p``)."""
+    s = 1.0 if side == "left" else -1.0
     ball = BallConstraint(
         body_a=prefix + "rear_link", p_ap=np.array([0.0, s * p["L5"], 0.0]),
         body_b=prefix + "connector", p_bq=np.array([-p["L2"], 0.0, 0.0]),
@@ -228,3 +238,101 @@ def fin_models(params: Mapping[str, float], prefix: str = "", side: str = "left"
     if not 0.0 < ball.max_tilt <= 0.5 * math.pi:
         raise FinValueError(f"ball_tilt_max = {ball.max_tilt} rad must lie in (0, pi/2]")
     return FinModels(model, open_model, ball, hull, corners, mimics, inertials)
+
+
+def fin_models(params: Mapping[str, float], prefix: str = "", side: str = "left") -> FinModels:
+    """The fin's models, loop, hull and clearance shapes for design ``params`` (every design
+    parameter, SI, as :func:`~.parameters.resolve_parameters` gives them)."""
+    if side not in ("left", "right"):
+        raise FinValueError(f"side = {side!r} must be 'left' or 'right'")
+    p = params
+    s = 1.0 if side == "left" else -1.0
+    inertials = _checked_inertials(p)
+    inertia = {link: _inertia(i, s) for link, i in inertials.items()}
+    template, open_template = _template(prefix, side)
+    numbers = _numbers(p, s, template.model.frames[template.frames["fin_mount"]].placement)
+    model, open_model = (_set_numbers(t, numbers, inertia) for t in (template, open_template))
+    return _fin_parts(p, prefix, side, model, open_model, inertials)
+
+
+# -- the manta robot: the hull and two fins (urdf/manta.urdf.xacro) ------------------------------
+
+#: Each side's fin prefix in the manta robot.
+ROBOT_PREFIXES = {"left": "left_", "right": "right_"}
+#: The robot's models: the open tree with mimics, without, and without on a free-flyer root.
+ROBOT_MODELS = ("model", "open_model", "floating_model")
+
+
+class RobotModels(NamedTuple):
+    """What :meth:`Robot.from_parameters <fin_kinematics.robot.Robot.from_parameters>` is built
+    from (SI, base_link's frame).
+
+    Attributes:
+        model, open_model: the robot's tree with and without the mimic joints (base_link fixed);
+        floating_model: ``open_model`` on a ``JointModelFreeFlyer`` root (``root_joint``);
+        fins: {side: :class:`FinModels`} of each fin in ``model`` and ``open_model``.
+    """
+
+    model: pin.Model
+    open_model: pin.Model
+    floating_model: pin.Model
+    fins: dict[str, FinModels]
+
+
+@lru_cache(maxsize=1)
+def _robot_template() -> dict[str, tuple[pin.Model, dict[str, _Tree]]]:
+    """The trees of the packaged manta (``urdf/manta.urdf``), parsed once: for each of
+    :data:`ROBOT_MODELS`, the model and each side's ids."""
+    from ..paths import MANTA_URDF_PATH
+    text = MANTA_URDF_PATH.read_text()
+    out = {}
+    for kind, model in zip(ROBOT_MODELS, (pin.buildModelFromXML(text, mimic=True),
+                                          pin.buildModelFromXML(text),
+                                          pin.buildModelFromXML(text, pin.JointModelFreeFlyer()))):
+        out[kind] = (model, {side: _Tree(model, {n: model.getJointId(pre + n) for n in _JOINTS},
+                                         {n: model.getFrameId(pre + n) for n in _FRAMES})
+                             for side, pre in ROBOT_PREFIXES.items()})
+    return out
+
+
+def hull_inertia(p: Mapping[str, float]) -> pin.Inertia:
+    """The hull's (``base_link``'s) mass properties: the solid box of ``body_half_*`` with
+    ``body_mass`` about its centre (as ``urdf/manta.urdf.xacro`` writes them)."""
+    m = p["body_mass"]
+    x, y, z = (2.0 * p[f"body_half_{n}"] for n in ("length", "width", "height"))
+    return pin.Inertia(m, np.zeros(3), np.diag([m * (y ** 2 + z ** 2) / 12,
+                                                m * (x ** 2 + z ** 2) / 12,
+                                                m * (x ** 2 + y ** 2) / 12]))
+
+
+def robot_models(params: Mapping[str, float]) -> RobotModels:
+    """The manta robot's models for design ``params`` (every design parameter, SI): the
+    packaged manta's tree with both fins' numbers set (:func:`_numbers`, each fin mounted as
+    the xacro mounts it: joint I at (l0 / 2, ±(body_half_width + body_clearance), 0)) and the
+    hull's inertia on the body joint (the universe, or the free-flyer root)."""
+    p = params
+    inertials = _checked_inertials(p)
+    hull = hull_inertia(p)
+    sides = {}
+    for side in ROBOT_PREFIXES:
+        s = 1.0 if side == "left" else -1.0
+        mount = pin.SE3(np.eye(3), np.array([0.5 * p["l0"],
+                                             s * (p["body_half_width"] + p["body_clearance"]),
+                                             0.0]))
+        sides[side] = (_numbers(p, s, mount),
+                       {link: _inertia(i, s) for link, i in inertials.items()})
+    models = {}
+    for kind, (template, trees) in _robot_template().items():
+        model = template.copy()
+        body = 1 if kind == "floating_model" else 0  # the joint base_link moves with
+        total = hull
+        for side, (numbers, inertia) in sides.items():
+            total = total + _apply_numbers(model, trees[side], numbers, inertia)
+        model.inertias[body] = total
+        frame = model.frames[model.getFrameId("base_link")]
+        if frame.inertia.mass > 0.0:  # the fixed trees carry the hull's inertia on its frame
+            frame.inertia = hull
+        models[kind] = model
+    fins = {side: _fin_parts(p, ROBOT_PREFIXES[side], side, models["model"],
+                             models["open_model"], inertials) for side in ROBOT_PREFIXES}
+    return RobotModels(models["model"], models["open_model"], models["floating_model"], fins)

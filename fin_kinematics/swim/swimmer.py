@@ -95,8 +95,9 @@ class Swimmer:
     Args:
         robot: the :class:`~fin_kinematics.robot.Robot` (default: the packaged manta).
         water: a :class:`FinWater` for the fins (default: the blade-element :class:`~.blade_water.BladeWater` of ``robot``; :class:`~.water.StripWater` the normal-force one).
-        hull: the hull (default: from the design parameters, in the fins' water's density).
-        compliant: the sheet and its wire (:class:`CompliantJoint`; default: the parameters').
+        hull: the hull (default: from the robot's design parameters, or the packaged ones, in
+            the fins' water's density).
+        compliant: the sheet and its wire (:class:`CompliantJoint`; default: those parameters').
     """
 
     def __init__(self, robot=None, water: FinWater | None = None, hull: Hull | None = None,
@@ -109,14 +110,11 @@ class Swimmer:
             from .blade_water import BladeWater
             water = BladeWater(self.robot)
         self.water = water
-        params = default_parameters()
+        params = getattr(self.robot, "params", None) or default_parameters()
         density = getattr(getattr(self.water, "water", None), "density", None)
         self.hull = hull or Hull.from_parameters(params, **({"density": density}
                                                              if density else {}))
-        spins = [f.ball.spin_joint for f in (self.robot.left, self.robot.right)
-                 if f.ball.spin_joint]
-        from .water import swimming_models
-        self.model, self.floating = swimming_models(self.robot.urdf_xml, spins)
+        self.model, self.floating = self.robot.swimming_models()
         if self.model.nv != self.water.model.nv:
             raise FinValueError("the water model's joints are not the robot's")
         self.data = self.floating.createData()

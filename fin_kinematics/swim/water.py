@@ -93,28 +93,11 @@ class FinWater(Protocol):
         ...
 
 
-def swimming_models(urdf_xml: str, spins: list[str]) -> tuple[pin.Model, pin.Model]:
-    """(the fixed-base model, the free-flyer model) of a robot URDF without mimic joints, the
-    ``spins`` joints locked at 0; the free-flyer's joints after the root are the fixed one's."""
-    models = []
-    for root in (None, pin.JointModelFreeFlyer()):
-        full = pin.buildModelFromXML(urdf_xml) if root is None \
-            else pin.buildModelFromXML(urdf_xml, root)
-        lock = [full.getJointId(n) for n in spins if full.existJointName(n)]
-        m = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
-        m.gravity.linear = np.zeros(3)
-        models.append(m)
-    fixed, free = models
-    if list(fixed.names)[1:] != list(free.names)[2:]:
-        raise FinValueError("the fixed and floating models' joints differ")  # pragma: no cover
-    return fixed, free
-
-
 def setup_swimming_water(water_model, robot, water: Water, params: dict | None, model: str,
                          which: str) -> None:
     """What both swimming water models set on ``water_model``: the fluid (``water``, whose
     ``model`` must be ``model`` and whose forward speed must be 0: the body's own velocity is
-    the flow), the fin's design ``params``, the fixed and floating robot models, per-thread
+    the flow), the fin's design ``params`` (default: the robot's, or the packaged ones), the fixed and floating robot models, per-thread
     data and the floating base's origin."""
     from ..description.parameters import default_parameters
     if water.model != model:
@@ -123,9 +106,9 @@ def setup_swimming_water(water_model, robot, water: Water, params: dict | None, 
         raise FinValueError(f"forward_speed = {water.forward_speed:g} m/s: a swimming body "
                             f"makes its own flow; give 0")
     water_model.water = water
-    water_model.params = dict(default_parameters(), **(params or {}))
-    spins = [f.ball.spin_joint for f in (robot.left, robot.right) if f.ball.spin_joint]
-    water_model.model, water_model.floating_model = swimming_models(robot.urdf_xml, spins)
+    water_model.params = dict(getattr(robot, "params", None) or default_parameters(),
+                              **(params or {}))
+    water_model.model, water_model.floating_model = robot.swimming_models()
     water_model._data = ThreadData(water_model.floating_model)
     water_model._origin = np.array([0, 0, 0, 0, 0, 0, 1.0])
 
