@@ -127,6 +127,18 @@ def test_unknown_objective_and_unreachable_scheduler_are_refused(tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.parametrize("objectives, message", [
+    ("cost_of_transport,cost_of_transport", "objective 'cost_of_transport' is given twice"),
+    ("cost_of_transports", "valid: P_plus"),
+])
+def test_bad_swim_objectives_are_one_line_exit_2(tmp_path, objectives, message):
+    out = tmp_path / "out"
+    res = _cli("--objectives", objectives, "--budget", "8", "--out", str(out), cwd=tmp_path)
+    assert res.returncode == 2 and message in res.stderr, res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and "cost_of_transport" in res.stderr
+    assert not out.exists()
+
+
 def test_the_fin_search_keeps_limit_breakers_off_the_front(tmp_path):
     """A small real search: its front holds only candidates inside every limit, and each front
     row's objectives are those of the candidate evaluated again from its variables."""
@@ -176,3 +188,115 @@ def test_the_command_writes_its_folder_and_resumes_from_it(tmp_path):
     assert (out / "front.csv").read_bytes() == front
     if (out / "best").exists():
         assert list((out / "best").glob("*/fin.urdf")) and list((out / "best").glob("*/fin.xml"))
+
+
+# -- cost of transport: the two-fin robot swimming each candidate ---------------------------------
+
+#: A small space near the paper's design whose cycles keep their limits, at quick gaits (2
+#: periods of 0.4-0.5 Hz: 4-5 s of swimming a candidate).
+SWIM_SPACE = """
+[design]
+L1_mm = [100, 108]
+H3_mm = [300, 331]
+[gait]
+f_Hz = [0.4, 0.5]
+alpha_max_deg = [30, 40]
+beta_max_deg = [15, 20]
+k = 0.4
+[cycle]
+samples = 32
+"""
+
+
+def _swim_problem(names=("thrust_per_W", "cost_of_transport")):
+    from fin_kinematics.cli.search import swim_objectives
+    from fin_kinematics.search.candidate import FinProblem
+    from fin_kinematics.search.space import parse_space, tomllib
+    return FinProblem(parse_space(tomllib.loads(SWIM_SPACE)), names, swim_objectives())
+
+
+def test_cost_of_transport_is_a_direct_swim_of_the_candidate():
+    """The objective and its limits against the robot of the candidate's parameters swum by
+    hand: Swimmer, the CPG, summarize, the servos' slowdown and torque limits."""
+    from fin_kinematics.compliant import CompliantJoint
+    from fin_kinematics.dynamics.cycles import cpg_cycles
+    from fin_kinematics.robot import Robot, load_robot
+    from fin_kinematics.servos import load_servos
+    from fin_kinematics.swim.blade_water import BladeWater
+    from fin_kinematics.swim.gait import Gait
+    from fin_kinematics.swim.measures import summarize
+    from fin_kinematics.swim.servo_limits import slowdown
+    from fin_kinematics.swim.swimmer import Swimmer
+
+    problem = _swim_problem()
+    x = [0.5 * (lo + hi) for lo, hi in zip(*problem.bounds)]
+    F, G, status = problem.evaluate(x)
+    assert status == "ok"
+    design, gait = problem.si(x)
+    robot = Robot.from_parameters(design)
+    swimmer = Swimmer(robot, BladeWater(robot))
+    f = gait["f"]
+    motion = cpg_cycles(f, gait["alpha_max"], gait["beta_max"], 1, round(100 / f))
+    run = swimmer.run(Gait(motion, gait["k"]), 2 / f, 100.0)
+    servos, wire = load_servos(), CompliantJoint.from_parameters(robot.params)
+    s = summarize(run, servos, wire)
+    assert s.steady and s.window == pytest.approx(1 / f, rel=1e-12)
+    assert s.mass != pytest.approx(Swimmer(load_robot()).mass, rel=1e-6)  # the candidate's robot
+    cols = problem.constraint_columns
+    g = dict(zip(cols, G))
+    assert abs(s.speed) >= 1e-3
+    assert F[1] == pytest.approx(s.cost_of_transport, rel=1e-12, abs=0)
+    assert g["g_swim_moving"] == pytest.approx((1e-3 - abs(s.speed)) / 1e-3, rel=1e-12)
+    assert g["g_swim_servo_rate"] == pytest.approx(slowdown(run.fins, servos, wire)[0] - 1,
+                                                   abs=1e-12)
+    peak = max(v / servos[k.split("_", 1)[1]].torque_limit_Nm for k, v in s.torque_peak.items())
+    assert g["g_swim_servo_torque"] == pytest.approx(peak - 1, rel=1e-12)
+
+
+def test_cost_of_transport_is_not_swum_on_a_limit_breaker():
+    problem = _swim_problem(("cost_of_transport",))
+    # the fastest, widest gait of the default space breaks a servo limit over its cycle
+    from fin_kinematics.cli.search import swim_objectives
+    from fin_kinematics.search.candidate import FinProblem
+    from fin_kinematics.search.space import read_space
+    wide = FinProblem(read_space(), ("cost_of_transport",), swim_objectives())
+    F, G, status = wide.evaluate(wide.bounds[1])
+    base = len(G) - 3
+    assert status == "ok" and any(g > 0 for g in G[:base])
+    assert math.isnan(F[0]) and all(math.isnan(g) for g in G[base:])
+    assert problem.constraint_columns[-3:] == ["g_swim_servo_rate", "g_swim_servo_torque",
+                                               "g_swim_moving"]
+
+
+def test_a_search_on_cost_of_transport_keeps_only_feasible_swimmers_on_its_front(tmp_path):
+    problem = _swim_problem()
+    r = run_search(problem, budget=4, out=tmp_path, backend=InProcess(), seed=2, pop_size=4)
+    assert r.front, "no front: the check cannot fail"
+    assert any(not all(row[g] <= 0 for g in problem.constraint_columns) for row in r.rows), \
+        "every candidate is feasible: the check cannot fail"
+    for row in r.front:
+        assert row["status"] == "ok"
+        assert all(row[g] <= 0 for g in problem.constraint_columns)
+        assert math.isfinite(row["cost_of_transport_J_per_kg_per_m"])
+        assert row["cost_of_transport_J_per_kg_per_m"] > 0
+
+
+@pytest.mark.slow
+def test_cost_of_transport_on_local_processes_and_dask_gives_the_in_process_log(tmp_path):
+    """The robot is built in each worker from the candidate (nothing of it is pickled): both
+    backends log what the search in this process logs, byte for byte."""
+    distributed = pytest.importorskip("distributed")
+    problem = _swim_problem()
+    logs = {}
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            for name, backend in (("here", InProcess()), ("loky", LocalProcesses(2)),
+                                  ("dask", DaskCluster(client))):
+                out = tmp_path / name
+                r = run_search(problem, budget=8, out=out, backend=backend, seed=2, pop_size=4)
+                write_front(out / "front.csv", r, problem)
+                logs[name] = (sorted((out / RESULTS).read_text().splitlines()),
+                              (out / "front.csv").read_bytes())
+    assert logs["loky"] == logs["here"] and logs["dask"] == logs["here"]
+    assert len(logs["here"][0]) == 9

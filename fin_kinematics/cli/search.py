@@ -20,7 +20,14 @@ def register(sub) -> None:
                    "packaged fin_kinematics/data/search_space.toml)")
     p.add_argument("--objectives", default="water_force_per_W,torque_peak", metavar="A,B",
                    help="comma-separated objective names (default: water_force_per_W,"
-                        "torque_peak); see docs/search.md for the list")
+                        "torque_peak): P_plus, electrical, torque_peak, water_force, "
+                        "water_force_per_W, thrust, thrust_per_W (one fin over one cycle, tens "
+                        "of ms a candidate) and cost_of_transport (J per kg per m of the "
+                        "two-fin robot swimming the candidate's gait for 2 periods from rest, "
+                        "measured over the last: 1 to 2.5 s a candidate that swims, 80-150 "
+                        "times a plain one; run only on candidates within every limit, a swim "
+                        "that breaks a servo limit or makes no headway is infeasible); "
+                        "see docs/search.md")
     p.add_argument("--budget", type=int, default=400, metavar="N",
                    help="candidates to evaluate (default 400)")
     p.add_argument("--pop", type=int, default=None, metavar="P",
@@ -51,8 +58,10 @@ def _search(args) -> int:
     if out.exists() and not out.is_dir():
         raise FinValueError(f"--out {args.out}: exists and is not a folder")
     space = read_space(args.space)
-    names = tuple(o.name for o in objectives(args.objectives))
-    problem = FinProblem(space, names)
+    extra = swim_objectives()
+    chosen = objectives(args.objectives, extra)
+    names = tuple(o.name for o in chosen)
+    problem = FinProblem(space, names, tuple(o for o in extra if o in chosen))
     if args.budget < 2:
         raise FinValueError(f"--budget = {args.budget} must be >= 2")
     if args.pop is not None and not 4 <= args.pop <= args.budget:
@@ -80,3 +89,14 @@ def _search(args) -> int:
           f"({time.perf_counter() - start:.1f} s); wrote {out}/front.csv, pareto.png, "
           f"report.md" + (", best/" if args.winners and result.front else ""))
     return 0
+
+
+def swim_objectives() -> tuple:
+    """The objectives a swim measures (:mod:`fin_kinematics.swim.transport`), which the search
+    package, beside the swim in the layers, does not import: ``cost_of_transport``."""
+    from ..search.objectives import Objective
+    from ..swim.transport import CONSTRAINTS, PERIODS, RATE, measure
+    return (Objective("cost_of_transport", "J/kg/m", "min",
+                      f"the servos' electrical energy per kg and m of the two-fin robot swimming "
+                      f"the candidate's gait ({PERIODS} periods from rest at {RATE:g} Hz, "
+                      f"measured over the last)", measure, CONSTRAINTS),)

@@ -82,14 +82,16 @@ def constraints(e: Evaluation) -> list[float]:
 @dataclass(frozen=True)
 class FinProblem:
     """The search over a :class:`~.space.Space` with named objectives (picklable: what a
-    worker receives)."""
+    worker receives). ``extra``: objectives beyond the registry's that the names may pick
+    (sent with the problem, so a worker needs no registration of its own)."""
 
     space: Space
     objective_names: tuple[str, ...]
+    extra: tuple[Objective, ...] = ()
 
     @property
     def objectives(self) -> list[Objective]:
-        return objectives(list(self.objective_names))
+        return objectives(list(self.objective_names), self.extra)
 
     @property
     def variable_columns(self) -> list[str]:
@@ -111,7 +113,8 @@ class FinProblem:
 
     @property
     def constraint_columns(self) -> list[str]:
-        return list(CONSTRAINTS)
+        """:data:`CONSTRAINTS`, then those of the measured objectives."""
+        return [*CONSTRAINTS, *(c for o in self.objectives for c in o.constraint_columns)]
 
     def si(self, x) -> tuple[dict, dict]:
         """(design, gait) [SI] of a point in the CSV's units."""
@@ -119,13 +122,29 @@ class FinProblem:
 
     def evaluate(self, x) -> tuple[list[float], list[float], str]:
         """(objective values, constraint values, status) of the point ``x`` (CSV units);
-        a fin that cannot be built or closed: NaN objectives, infinite constraints and the
-        reason as the status."""
+        a fin that cannot be built or closed (or a measured objective's run that raises):
+        NaN objectives, infinite constraints and the reason as the status. A measured
+        objective is run only when the cycle keeps every limit: on a candidate that breaks one
+        (infeasible already) its value and constraints are NaN, not measured."""
         design, gait = self.si(x)
+        objs = self.objectives
         try:
             e = evaluate(design, gait, self.space.samples)
-            return [float(o.value(e)) for o in self.objectives], constraints(e), "ok"
+            G = constraints(e)
+            within = all(g <= 0.0 for g in G)
+            F, extra = [], []
+            for o in objs:
+                if not o.constraint_columns:
+                    F.append(float(o.value(e)))
+                elif within:
+                    value, g = o.value(e)
+                    F.append(float(value))
+                    extra += [float(v) for v in g]
+                else:
+                    F.append(math.nan)
+                    extra += [math.nan] * len(o.constraint_columns)
+            return F, G + extra, "ok"
         except FinError as err:
             reason = str(err).splitlines()[0].replace(",", ";")[:160]
-            return ([math.nan] * len(self.objective_names), [math.inf] * len(CONSTRAINTS),
+            return ([math.nan] * len(objs), [math.inf] * len(self.constraint_columns),
                     f"error: {type(err).__name__}: {reason}")

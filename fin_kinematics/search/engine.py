@@ -9,7 +9,8 @@ same front (a row whose candidate differs from the one asked raises: the log is 
 search's). Floats are written with 17 significant digits (repr), so reading them back is exact.
 
 Constraints are pymoo's ``g <= 0``; a candidate that cannot be built or closed has infinite
-constraints (stored as ``inf``) and NaN objectives. The front is taken over every feasible
+constraints (stored as ``inf``) and NaN objectives; a constraint not measured is NaN (see
+:meth:`FinProblem.evaluate <.candidate.FinProblem.evaluate>`), never feasible. The front is taken over every feasible
 candidate of the log: the non-dominated ones (objectives in their sense: "max" maximised).
 """
 
@@ -117,6 +118,12 @@ class ResultsLog:
 def _minimised(problem, F) -> list[float]:
     return [WORST if not math.isfinite(f) else (-f if s == "max" else f)
             for f, s in zip(F, problem.senses)]
+
+
+def _violation(g: float) -> float:
+    """pymoo's value of a constraint: capped at :data:`WORST`; a constraint not measured (NaN:
+    the candidate breaks another limit, which ranks it) counts as met."""
+    return 0.0 if math.isnan(g) else min(g, WORST)
 
 
 def non_dominated(F: np.ndarray) -> list[int]:
@@ -230,7 +237,7 @@ def run_search(problem, *, budget: int, out: Path, backend, seed: int = 0,
                     on_batch(evaluated + reused)
             F = np.array([_minimised(problem, [rows[(gen, i)][o] for o in ocols])
                           for i in range(len(X))])
-            G = np.array([[min(rows[(gen, i)][g], WORST) for g in gcols] for i in range(len(X))])
+            G = np.array([[_violation(rows[(gen, i)][g]) for g in gcols] for i in range(len(X))])
             static = StaticProblem(pp, F=F, G=G)
             Evaluator().eval(static, population)
             algorithm.tell(infills=population)

@@ -19,13 +19,19 @@ from ..errors import FinValueError
 
 @dataclass(frozen=True)
 class Objective:
-    """``value(evaluation)`` [``unit``], to be maximised (``sense`` "max") or minimised."""
+    """``value(evaluation)`` [``unit``], to be maximised (``sense`` "max") or minimised.
+
+    A *measured* objective (one with ``constraint_columns``) costs a run of its own and brings
+    its own limits: its ``value(evaluation)`` gives (value, [one value per constraint column])
+    and it is run only on a candidate within every limit of its cycle (see
+    :meth:`FinProblem.evaluate <.candidate.FinProblem.evaluate>`)."""
 
     name: str
     unit: str
     sense: str
     description: str
     value: Callable
+    constraint_columns: tuple[str, ...] = ()
 
     @property
     def column(self) -> str:
@@ -46,20 +52,22 @@ def register(objective: Objective) -> Objective:
     return objective
 
 
-def objectives(names: str | list[str]) -> list[Objective]:
-    """The objectives named (a comma-separated string or a list); unknown names raise
-    :class:`FinValueError` listing the valid ones."""
+def objectives(names: str | list[str], extra: tuple[Objective, ...] = ()) -> list[Objective]:
+    """The objectives named (a comma-separated string or a list), from :data:`OBJECTIVES` and
+    ``extra`` (objectives a caller brings, e.g. one measured by a study this package does not
+    import); unknown names raise :class:`FinValueError` listing the valid ones."""
+    known = {**OBJECTIVES, **{o.name: o for o in extra}}
     if isinstance(names, str):
         names = [n.strip() for n in names.split(",") if n.strip()]
     if not names:
-        raise FinValueError(f"no objective given; valid: {', '.join(OBJECTIVES)}")
+        raise FinValueError(f"no objective given; valid: {', '.join(known)}")
     out = []
     for n in names:
-        if n not in OBJECTIVES:
-            raise FinValueError(f"unknown objective {n!r}; valid: {', '.join(OBJECTIVES)}")
-        if OBJECTIVES[n] in out:
+        if n not in known:
+            raise FinValueError(f"unknown objective {n!r}; valid: {', '.join(known)}")
+        if known[n] in out:
             raise FinValueError(f"objective {n!r} is given twice")
-        out.append(OBJECTIVES[n])
+        out.append(known[n])
     return out
 
 

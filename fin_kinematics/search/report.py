@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .candidate import CONSTRAINTS, FinProblem
+from .candidate import FinProblem
 from .engine import SearchResult
 
 #: Winners written as URDF and MJCF: the best of each objective on the front.
@@ -94,7 +94,7 @@ def paper_row(problem: FinProblem, gait_of: dict | None = None) -> dict:
     F, G, status = problem.evaluate(x)
     row = dict(zip(problem.variable_columns, x))
     row.update(zip(problem.objective_columns, F))
-    row.update(zip(CONSTRAINTS, G))
+    row.update(zip(problem.constraint_columns, G))
     row["status"] = status
     return row
 
@@ -122,7 +122,7 @@ def write_report(path: Path, result: SearchResult, problem: FinProblem, paper: d
     lines = [f"# Search: {len(result.rows)} candidates, {len(result.front)} on the front", "",
              f"`{command}` (seed {seed}). Variables in mm and deg; objectives in SI; a "
              f"constraint g <= 0 is within its limit (g = -(least margin)/scale; servos: "
-             f"peak/limit - 1).", "", head, "|---" * (len(rows) + 1) + "|"]
+             f"peak/limit - 1; nan: not measured, the candidate breaks another limit).", "", head, "|---" * (len(rows) + 1) + "|"]
     for c in problem.variable_columns:
         lines.append(f"| {c} | " + " | ".join(f"{r[c]:.4g}" for _, r in rows) + " |")
     for c in problem.objective_columns:
@@ -132,9 +132,9 @@ def write_report(path: Path, result: SearchResult, problem: FinProblem, paper: d
             beside = "" if label == "the paper's design" else _beside(r[c], base)
             cells.append(f"{r[c]:.4g}{beside}")
         lines.append(f"| **{c}** | " + " | ".join(cells) + " |")
-    for c in CONSTRAINTS:
+    for c in problem.constraint_columns:
         lines.append(f"| {c} | " + " | ".join(f"{r[c]:.3f}" for _, r in rows) + " |")
-    feasible = all(paper[g] <= 0 for g in CONSTRAINTS)
+    feasible = all(paper[g] <= 0 for g in problem.constraint_columns)
     lines += ["", f"The paper's design is {'within' if feasible else 'outside'} every limit "
                   f"with its gait. Objectives beside the paper's design with its gait: "
                   f"(×ratio) where that is positive, else (+difference). Winners' URDF and "
