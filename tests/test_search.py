@@ -254,18 +254,18 @@ def test_cost_of_transport_is_a_direct_swim_of_the_candidate():
 
 
 def test_cost_of_transport_is_not_swum_on_a_limit_breaker():
-    problem = _swim_problem(("cost_of_transport",))
-    # the fastest, widest gait of the default space breaks a servo limit over its cycle
     from fin_kinematics.cli.search import swim_objectives
-    from fin_kinematics.search.candidate import FinProblem
+    from fin_kinematics.search.candidate import CONSTRAINTS, FinProblem
     from fin_kinematics.search.space import read_space
+
+    # the fastest, widest gait of the default space breaks a servo limit over its cycle
     wide = FinProblem(read_space(), ("cost_of_transport",), swim_objectives())
+    assert wide.constraint_columns == [*CONSTRAINTS, "g_swim_servo_rate", "g_swim_servo_torque",
+                                       "g_swim_moving"]
     F, G, status = wide.evaluate(wide.bounds[1])
-    base = len(G) - 3
+    base = len(CONSTRAINTS)
     assert status == "ok" and any(g > 0 for g in G[:base])
     assert math.isnan(F[0]) and all(math.isnan(g) for g in G[base:])
-    assert problem.constraint_columns[-3:] == ["g_swim_servo_rate", "g_swim_servo_torque",
-                                               "g_swim_moving"]
 
 
 def test_a_search_on_cost_of_transport_keeps_only_feasible_swimmers_on_its_front(tmp_path):

@@ -18,6 +18,14 @@ The tree itself (joint names, types, axes, order, frames) is the xacro's: it is 
 variant is a copy of it with its numbers set. ``tests/test_variant.py`` holds the result equal to
 the xacro-rendered variant, joint by joint and inertia by inertia.
 
+The manta robot (:func:`robot_models`, for :meth:`Robot.from_parameters
+<fin_kinematics.robot.Robot.from_parameters>`) is the same for both fins at once on the tree of
+``urdf/manta.urdf`` (parsed once, with and without mimics and on a free-flyer root): each fin's
+numbers with joint I at (l0 / 2, ±(body_half_width + body_clearance), 0), as
+``urdf/manta.urdf.xacro`` mounts it, and the hull's box inertia (``body_mass``, ``body_half_*``)
+with both fin bases on the body. ``tests/test_robot.py`` holds it equal to the packaged manta
+and to the manta xacro rendered with other parameters.
+
 Parameters that are not xacro args (the part sizes of the collision shapes, the planform but
 ``tip_chord``) are read here from ``params``; the xacro renders them at their defaults.
 """
