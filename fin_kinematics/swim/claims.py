@@ -336,10 +336,16 @@ def swim_claims(duration: float = 14.0, rate: float = 100.0, model: str = "blade
             times[label] = r.rise_time
     rise_note = (f"{note_e}; climb rate over the short runs: 2-DoF {c2e:.3g} m/s, 3-DoF "
                  f"{c3e[a_e]:.3g} m/s; {RISE_WHY}")
-    why = {x: (f"breaks a servo limit before it has risen {RISE_HEIGHT:g} m ({broken[x]})"
-               if x in broken else f"has not risen {RISE_HEIGHT:g} m after {swum[x]:.0f} s"
-               if x in swum else "does not climb fast enough to be swum")
-           for x in ("2dof", "3dof") if x not in times}
+    def not_risen(x):
+        if x not in swum:
+            return "does not climb fast enough to be swum"
+        risen = runs[f"rise_{x}"]["rise_time_s"]
+        after = (f"has not risen {RISE_HEIGHT:g} m after {swum[x]:.0f} s" if risen is None
+                 else f"rises {RISE_HEIGHT:g} m only after it")
+        if x in broken:
+            return f"breaks a servo limit ({broken[x]}) and {after}"
+        return after
+    why = {x: not_risen(x) for x in ("2dof", "3dof") if x not in times}
     what = (f"time to rise {RISE_HEIGHT:g} m from rest within the servo limits at the same "
             f"electrical power ({e2.electrical:.3g} W)")
     if len(times) == 2:
@@ -409,6 +415,15 @@ def swim_claims(duration: float = 14.0, rate: float = 100.0, model: str = "blade
             "claims": claims, "runs": runs}
 
 
+def _numbers(v: dict) -> tuple[str, str, str]:
+    """The 2-DoF and 3-DoF values and "= r" as text; a bound (a fin's time swum without its
+    rise) as "> t", and r as the bound it then is."""
+    b = v.get("bound")
+    n = {k: f"{'> ' if b == k else ''}{v[k]:.4g}" for k in ("2dof", "3dof")}
+    rel = {"2dof": "<", "3dof": ">"}.get(b, "=")
+    return n["2dof"], n["3dof"], f"{rel} {v['ratio']:.3f}"
+
+
 def summary_markdown(result: dict) -> str:
     """The claims as a markdown table per hypothesis."""
     lines = ["# The 3-DoF fin against the 2-DoF fin, swimming free", "",
@@ -420,10 +435,11 @@ def summary_markdown(result: dict) -> str:
         lines += [f"## {c.id}", "", f"Paper: {c.paper}", "", f"Runs: {c.subject}", ""]
         if c.values:
             v = c.values
+            n2, n3, r = _numbers(v)
             lines += ["| measure | 2-DoF | 3-DoF | ratio r | 3-DoF fin | verdict |",
                       "|---|---|---|---|---|---|",
-                      f"| {c.measured.split(':')[0]} [{v['unit']}] | {v['2dof']:.4g} | "
-                      f"{v['3dof']:.4g} | {v['ratio']:.3f} | {v['outcome']} | {c.verdict} |", ""]
+                      f"| {c.measured.split(':')[0]} [{v['unit']}] | {n2} | {n3} | "
+                      f"{r.removeprefix('= ')} | {v['outcome']} | {c.verdict} |", ""]
         else:
             lines += [f"Verdict: {c.verdict}.", ""]
         if c.note:
@@ -438,8 +454,9 @@ def verdict_lines(result: dict) -> list[str]:
     for c in result["claims"]:
         if c.values:
             v = c.values
-            out.append(f"{c.id:<{w}}  3-DoF {v['outcome']:<5}  {c.verdict:<13}  2-DoF "
-                       f"{v['2dof']:.4g}, 3-DoF {v['3dof']:.4g} {v['unit']}, r = {v['ratio']:.3f}")
+            n2, n3, r = _numbers(v)
+            out.append(f"{c.id:<{w}}  3-DoF {v['outcome']:<5}  {c.verdict:<13}  2-DoF {n2}, "
+                       f"3-DoF {n3} {v['unit']}, r {r}")
         else:
             out.append(f"{c.id:<{w}}  {'':<11}  {c.verdict:<13}  {c.measured}")
     return out
