@@ -54,12 +54,29 @@ def check_size(size: object) -> tuple[int, int]:
     return w, h
 
 
+def complete_png(path: str | Path) -> bool:
+    """Whether ``path`` holds a whole PNG: the signature first and the IEND chunk last."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(8)
+            fh.seek(0, 2)
+            if fh.tell() < 20:
+                return False
+            fh.seek(-12, 2)
+            tail = fh.read(12)
+    except OSError:
+        return False
+    return head == b"\x89PNG\r\n\x1a\n" and tail[4:8] == b"IEND"
+
+
 def screenshot(page: str | Path, out: str | Path, *, size: tuple[int, int] = (1200, 800),
                virtual_time: int = 1500, timeout: float = 90.0, extra_flags=()) -> Path:
     """Render ``page`` (an HTML file, or a live viewer's ``http://127.0.0.1:...`` address) in
     headless Chromium and write a PNG of ``size`` to ``out``.
 
-    Raises :class:`BrowserError` when Chromium is missing, fails, or writes no picture.
+    Raises :class:`BrowserError` when Chromium is missing, fails, or writes no picture (within
+    ``timeout`` [s]). Headless Chromium may write the picture and then not exit: a whole PNG
+    (:func:`complete_png`) found when the time is up is the picture.
     """
     if isinstance(page, str) and page.startswith("http://127.0.0.1:"):
         target = page
@@ -87,7 +104,10 @@ def screenshot(page: str | Path, out: str | Path, *, size: tuple[int, int] = (12
             run = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True,
                                  timeout=timeout)
         except subprocess.TimeoutExpired:
-            raise BrowserError(f"Chromium took longer than {timeout:g} s on {page}") from None
+            if complete_png(out):
+                return out  # the picture is whole: Chromium wrote it, then did not exit
+            raise BrowserError(f"Chromium took longer than {timeout:g} s on {page} and wrote no "
+                               f"picture") from None
     if run.returncode != 0 or not out.is_file() or out.stat().st_size == 0:
         tail = run.stderr.decode("utf-8", "replace").strip().splitlines()[-3:]
         raise BrowserError(f"Chromium wrote no picture of {page} (status {run.returncode}): "
