@@ -48,6 +48,8 @@ UNTESTED = "not tested"
 RULE = (f"r = 3-DoF / 2-DoF (for a higher-is-better measure, 2-DoF / 3-DoF): the 3-DoF fin "
         f"wins (holds) when r < {1 - TIE:g}, ties (partly) when |r - 1| <= {TIE:g}, loses "
         f"(does not hold) when r > {1 + TIE:g}")
+#: The claims' gait: the CPG of eqs. 19-20 at its frequency [Hz] (60 deg flap, 25 deg pitch).
+F_CPG = 0.15
 #: The 3-DoF fin's flap share (scenario 2's).
 K3 = 0.4
 #: The hovering gait's flap scale (the 2-DoF fin's α and β scale).
@@ -155,7 +157,7 @@ class Bench:
         from .gait import Gait, prescribe
         from .measures import summarize
         from .servo_limits import check_torques as check
-        m = cpg_cycles(samples_per_cycle=max(16, round(self.rate / 0.15)))
+        m = cpg_cycles(F_CPG, samples_per_cycle=max(16, round(self.rate / F_CPG)))
         if (alpha_scale, beta_scale) != (1.0, 1.0):
             m = m.scaled(alpha_scale, beta_scale)
         if beta_bias != 0.0:
@@ -170,6 +172,38 @@ class Bench:
         self.runs += 1
         self.last = run
         return summarize(run, self.servos, self.wire)
+
+
+    def rise(self, k: float, alpha_scale: float, climb: float, limit: float, log=None):
+        """(summary, T, broken): the emergence gait swum from rest for T [s] until it has risen
+        :data:`RISE_HEIGHT` or T reaches ``limit``; ``broken`` the servo limit it breaks before
+        rising (None if none). The first T is whole periods a third longer than ``climb``
+        [m/s] (the short run's) needs; the climb slows after the start, so a rise not reached
+        is swum again, longer by what its second half's climb rate needs for the rest (at
+        least a quarter longer). A torque limit broken before the rise ends it: a longer run
+        swims the same start. ``log(T)`` hears each run's length."""
+        from ..errors import LimitError
+        from .servo_limits import check_torques
+        period = 1.0 / F_CPG
+        T = period * math.ceil((1.3 * RISE_HEIGHT / climb + self.duration) / period)
+        while True:
+            T = min(T, limit)
+            if log is not None:
+                log(T)
+            r = self.measure(k, alpha_scale, RISE_BETA_SCALE, beta_bias=RISE_BIAS, duration=T,
+                             check_torques=False)
+            try:
+                check_torques(self.last, self.servos, self.wire)
+            except LimitError as e:
+                if r.rise_time is None or self.last.t[e.sample] <= r.rise_time:
+                    return r, T, str(e)
+            if r.rise_time is not None or T >= limit:
+                return r, T, None
+            z, t = self.last.position[:, 2], self.last.t
+            half = t.size // 2
+            late = (z[-1] - z[half]) / (t[-1] - t[half])
+            more = 1.3 * (RISE_HEIGHT - (z[-1] - z[0])) / late if late > 0 else T
+            T = period * math.ceil((T + max(more, 0.25 * T)) / period)
 
 
 def climb_rate(run) -> float:
@@ -222,8 +256,6 @@ def swim_claims(duration: float = 14.0, rate: float = 100.0, model: str = "blade
     """Every claim (see the module's text) from runs of ``duration`` [s] at ``rate`` [Hz] (the
     rises up to ``rise_limit`` [s]); ``log(text)`` hears each stage. Speeds are compared by
     magnitude (the CPG may swim backwards: its sign is in the runs). Returns {"claims": [Claim], "runs": {...}, ...}."""
-    from ..errors import LimitError
-    from .servo_limits import check_torques
     say = log or (lambda s: None)
     b = Bench(duration, rate, model)
     runs = {}
@@ -301,41 +333,21 @@ def swim_claims(duration: float = 14.0, rate: float = 100.0, model: str = "blade
     runs["rise_3dof"] = {"alpha_scale": a_e, "climb_rate_m_s": c3e[a_e], **e3[a_e].to_dict()}
     rsubj = (f"CPG 0.15 Hz, β x {RISE_BETA_SCALE:g} + {math.degrees(RISE_BIAS):g} deg (2-DoF "
              f"full flap); 3-DoF k = {K3:g}, α x {a_e:.3f}")
-    period = 1.0 / 0.15
     times, broken, swum = {}, {}, {}
     for label, k, a, climb in (("2dof", 1.0, 1.0, c2e), ("3dof", K3, a_e, c3e[a_e])):
         if not climb > 0 or RISE_HEIGHT / climb > rise_limit:
             continue    # it does not climb, or not fast enough to reach the height in time
-        # swim whole periods from rest, a third longer than the short run's climb needs; the
-        # climb slows after the start, so a rise not reached is swum again, longer by what its
-        # second half's climb rate needs for the rest (at least a quarter longer)
-        T = period * math.ceil((1.3 * RISE_HEIGHT / climb + duration) / period)
-        while True:
-            T = min(T, rise_limit)
-            say(f"emergence: the {label[0]}-DoF fin rising {RISE_HEIGHT:g} m (up to {T:.0f} s)")
-            r = b.measure(k, a, RISE_BETA_SCALE, beta_bias=RISE_BIAS, duration=T,
-                          check_torques=False)
-            try:
-                check_torques(b.last, b.servos, b.wire)
-            except LimitError as e:
-                # a torque past its limit before the rise (a longer run swims the same start)
-                if r.rise_time is None or b.last.t[e.sample] <= r.rise_time:
-                    broken[label] = str(e)
-                    break
-            if r.rise_time is not None or T >= rise_limit:
-                break
-            z, half = b.last.position[:, 2], b.last.t.size // 2
-            late = (z[-1] - z[half]) / (b.last.t[-1] - b.last.t[half])
-            more = 1.3 * (RISE_HEIGHT - (z[-1] - z[0])) / late if late > 0 else T
-            T = period * math.ceil((T + max(more, 0.25 * T)) / period)
+        r, T, why_broken = b.rise(k, a, climb, rise_limit, lambda T, x=label[0]: say(
+            f"emergence: the {x}-DoF fin rising {RISE_HEIGHT:g} m (up to {T:.0f} s)"))
         runs[f"rise_{label}"]["rise_swum_s"] = swum[label] = T
         runs[f"rise_{label}"]["rise_time_s"] = r.rise_time
-        if label in broken:
-            runs[f"rise_{label}"]["rise_limit_broken"] = broken[label]
+        if why_broken is not None:
+            runs[f"rise_{label}"]["rise_limit_broken"] = broken[label] = why_broken
         elif r.rise_time is not None:
             times[label] = r.rise_time
     rise_note = (f"{note_e}; climb rate over the short runs: 2-DoF {c2e:.3g} m/s, 3-DoF "
                  f"{c3e[a_e]:.3g} m/s; {RISE_WHY}")
+
     def not_risen(x):
         if x not in swum:
             return "does not climb fast enough to be swum"
