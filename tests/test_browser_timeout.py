@@ -63,3 +63,62 @@ def test_a_browser_that_writes_no_whole_picture_in_time_is_an_error(tmp_path, pa
     monkeypatch.setenv("FIN_CHROMIUM", _browser(tmp_path, body))
     with pytest.raises(BrowserError, match=r"longer than 2 s on .*page\.html and wrote no picture"):
         screenshot(page, tmp_path / "shot.png", timeout=2.0)
+
+
+# A live viewer's page is pictured over the DevTools protocol (a pipe on descriptors 3 and 4).
+LIVE = "http://127.0.0.1:7000/static/"
+
+_DEVTOOLS = """#!/usr/bin/env python3
+import base64, json, os, sys, time
+PNG = {png!r}
+buf = b""
+def send(msg, split=False):
+    data = json.dumps(msg).encode() + b"\\0"
+    if split:  # a reply that arrives in two pieces
+        os.write(4, data[:7]); time.sleep(0.05); data = data[7:]
+    os.write(4, data)
+while True:
+    chunk = os.read(3, 65536)
+    if not chunk:
+        sys.exit(0)
+    buf += chunk
+    while b"\\0" in buf:
+        raw, buf = buf.split(b"\\0", 1)
+        m = json.loads(raw)
+        result = {{"Target.createTarget": {{"targetId": "T"}},
+                  "Target.attachToTarget": {{"sessionId": "S"}},
+                  "Page.navigate": {{"frameId": "F"}},
+                  "Runtime.evaluate": {{"result": {{"type": "number", "value": 3}}}},
+                  "Page.captureScreenshot": {{"data": base64.b64encode(PNG).decode()}}}}.get(
+                      m["method"], {{}})
+        if m["method"] == "Runtime.evaluate" and {hang}:
+            time.sleep(60)
+        send({{"id": m["id"], "result": result, "sessionId": m.get("sessionId")}},
+             split=m["method"] == "Page.captureScreenshot")
+        if m["method"] == "Page.navigate":
+            send({{"method": "Page.loadEventFired", "params": {{}}, "sessionId": "S"}})
+        if m["method"] == "Browser.close":
+            sys.exit(0)
+"""
+
+
+def _devtools_browser(tmp_path, hang: bool) -> str:
+    exe = tmp_path / "fake-chromium"
+    exe.write_text(_DEVTOOLS.format(png=_png_bytes(), hang=hang))
+    exe.chmod(exe.stat().st_mode | stat.S_IXUSR)
+    return str(exe)
+
+
+def test_a_live_page_is_pictured_over_the_devtools_pipe(tmp_path, monkeypatch):
+    monkeypatch.setenv("FIN_CHROMIUM", _devtools_browser(tmp_path, hang=False))
+    out = screenshot(LIVE, tmp_path / "live.png", timeout=10.0)
+    assert out.read_bytes() == _png_bytes()
+    assert not list(tmp_path.glob("*.part"))
+
+
+def test_a_live_page_that_never_says_it_is_drawn_is_an_error_in_time(tmp_path, monkeypatch):
+    monkeypatch.setenv("FIN_CHROMIUM", _devtools_browser(tmp_path, hang=True))
+    with pytest.raises(BrowserError, match=r"longer than 2 s on http://127\.0\.0\.1:7000/static/ "
+                                           r"and wrote no picture"):
+        screenshot(LIVE, tmp_path / "live.png", timeout=2.0)
+    assert not (tmp_path / "live.png").exists()

@@ -1,8 +1,9 @@
 """Pictures of a page from headless Chromium (Debian's ``chromium``), with no network.
 
 Chromium renders WebGL in software (SwiftShader), so this works on a machine without a GPU or a
-display. ``virtual_time`` [ms] lets the page's clock (and so meshcat's animation) run that long
-before the picture is taken.
+display. For a page file, ``virtual_time`` [ms] lets the page's clock (and so meshcat's animation)
+run that long before the picture is taken. A live viewer's page is driven over the DevTools
+protocol instead (:mod:`.devtools`): the picture is taken once its scene has held still.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import tempfile
 from pathlib import Path
 
 from ..errors import FinError, FinValueError
+from .devtools import DevToolsError, capture
 
 #: Flags for a headless, offline, GPU-less Chromium. No host name resolves (only 127.0.0.1 is
 #: reachable, for the live viewer): neither a page nor Chromium's own services reach the network.
@@ -23,6 +25,22 @@ FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader",
          "--hide-scrollbars", "--mute-audio",
          "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1")
 CANDIDATES = ("chromium", "chromium-browser", "google-chrome")
+
+#: A live meshcat page is drawn when its scene holds meshes and neither their number nor the
+#: camera has changed over 10 frames and 0.3 s (the server sends the whole scene on connection).
+MESHCAT_DRAWN = """new Promise((resolve) => {
+  let last = "", since = performance.now(), frames = 0;
+  function step() {
+    let meshes = 0;
+    viewer.scene.traverse((o) => { if (o.isMesh) meshes += 1; });
+    const now = meshes + " " + viewer.camera.matrixWorld.elements.join(" ");
+    if (meshes === 0 || now !== last) { last = now; since = performance.now(); frames = 0; }
+    else { frames += 1; }
+    if (frames >= 10 && performance.now() - since >= 300) { resolve(meshes); }
+    else { requestAnimationFrame(step); }
+  }
+  requestAnimationFrame(step);
+})"""
 
 
 class BrowserError(FinError):
@@ -74,9 +92,11 @@ def screenshot(page: str | Path, out: str | Path, *, size: tuple[int, int] = (12
     """Render ``page`` (an HTML file, or a live viewer's ``http://127.0.0.1:...`` address) in
     headless Chromium and write a PNG of ``size`` to ``out``.
 
-    Raises :class:`BrowserError` when Chromium is missing, fails, or writes no picture (within
-    ``timeout`` [s]). Headless Chromium may write the picture and then not exit: a whole PNG
-    (:func:`complete_png`) found when the time is up is the picture.
+    A live viewer's page is pictured once its scene has held still (:data:`MESHCAT_DRAWN`;
+    ``virtual_time`` is not used). Raises :class:`BrowserError` when Chromium is missing, fails,
+    or writes no picture (within ``timeout`` [s]). Headless Chromium may write a page file's
+    picture and then not exit: a whole PNG (:func:`complete_png`) found when the time is up is
+    the picture.
     """
     if isinstance(page, str) and page.startswith("http://127.0.0.1:"):
         target = page
@@ -96,6 +116,17 @@ def screenshot(page: str | Path, out: str | Path, *, size: tuple[int, int] = (12
     out.parent.mkdir(parents=True, exist_ok=True)
     if out.exists():
         out.unlink()
+    if target is page:
+        with tempfile.TemporaryDirectory(prefix="fin-chromium-") as profile:
+            flags = [*FLAGS, f"--user-data-dir={profile}", f"--window-size={w},{h}",
+                     *extra_flags]
+            try:
+                return capture(exe, flags, page, out, (w, h), MESHCAT_DRAWN, timeout)
+            except DevToolsError as e:
+                if "time ran out" in str(e):
+                    raise BrowserError(f"Chromium took longer than {timeout:g} s on {page} and "
+                                       f"wrote no picture") from None
+                raise BrowserError(f"Chromium wrote no picture of {page}: {e}") from None
     with tempfile.TemporaryDirectory(prefix="fin-chromium-") as profile:
         cmd = [exe, *FLAGS, f"--user-data-dir={profile}", f"--window-size={w},{h}",
                f"--virtual-time-budget={virtual_time}", f"--screenshot={out}", *extra_flags,
