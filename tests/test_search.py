@@ -63,13 +63,25 @@ def test_a_cluster_gives_the_local_front_byte_for_byte(tmp_path):
     assert len(local.front) > 3
 
 
+def _evaluations(tally) -> int:
+    return len(tally.read_text().splitlines())
+
+
+#: Candidates per batch in these runs: a population of 16 over twice the 2 workers.
+BATCH = 4
+
+
 @pytest.mark.slow
 def test_a_dead_worker_costs_only_its_batch(tmp_path):
-    marker = tmp_path / "died"
+    marker, tally = tmp_path / "died", tmp_path / "tally"
     backend = LocalProcesses(2)
-    r, out = _run(tmp_path, backend, problem=KnownFront(die_once=str(marker)), name="dies")
+    r, out = _run(tmp_path, backend, problem=KnownFront(die_once=str(marker), tally=str(tally)),
+                  name="dies")
     assert marker.exists(), "no worker died"
     assert backend.restarts == 1
+    # evaluated twice: the dead batch's candidates evaluated before the death, and the batch the
+    # other worker was running (loky restarts every worker when one dies)
+    assert 160 <= _evaluations(tally) <= 160 + (BATCH - 1) + BATCH
     clean, clean_dir = _run(tmp_path, InProcess(), name="clean")
     assert (out / "front.csv").read_bytes() == (clean_dir / "front.csv").read_bytes()
     assert len(r.rows) == 160 and r.evaluated == 160
@@ -78,17 +90,20 @@ def test_a_dead_worker_costs_only_its_batch(tmp_path):
 @pytest.mark.slow
 def test_a_dead_dask_worker_costs_only_its_batch(tmp_path):
     distributed = pytest.importorskip("distributed")
-    marker = tmp_path / "died"
+    marker, tally = tmp_path / "died", tmp_path / "tally"
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=None) as cluster:
         with distributed.Client(cluster) as client:
             backend = DaskCluster(client)
-            r, out = _run(tmp_path, backend, problem=KnownFront(die_once=str(marker)),
-                          name="dies")
+            r, out = _run(tmp_path, backend,
+                          problem=KnownFront(die_once=str(marker), tally=str(tally)), name="dies")
             # the nanny starts the dead worker's process again
             from fin_kinematics.search.backends import wait_for_workers
             wait_for_workers(client, 2)
     assert marker.exists(), "no worker died"
+    # results already fetched are not computed again when their worker dies: only the dead
+    # batch's candidates evaluated before the death are evaluated twice
+    assert 160 <= _evaluations(tally) <= 160 + BATCH - 1
     clean, clean_dir = _run(tmp_path, InProcess(), name="clean")
     assert (out / "front.csv").read_bytes() == (clean_dir / "front.csv").read_bytes()
     rows = list(csv.reader(open(out / RESULTS)))[1:]

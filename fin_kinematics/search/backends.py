@@ -1,6 +1,7 @@
 """Where batches of candidates run: local processes (loky, joblib's executor) or a Dask
 distributed cluster. Both give each batch's results as it completes; a batch whose worker dies
-is run again (only that batch is lost).
+is run again. On a Dask cluster that is the only batch lost; local processes (loky) are all
+restarted when one dies, so the batches the other workers were running are run again too.
 
 A batch is ``(problem, [(key, x), ...])``; its result ``[(key, objectives, constraints,
 status), ...]``. The worker's function, :func:`evaluate_batch`, is this module's, so every worker
@@ -10,8 +11,10 @@ solids) live in the worker process and are built once per worker.
 
 from __future__ import annotations
 
+import asyncio
 import os
 import time
+import uuid
 from typing import Iterable, Iterator
 
 from ..errors import FinValueError
@@ -27,6 +30,15 @@ def evaluate_batch(problem, items):
         F, G, status = problem.evaluate(x)
         out.append((key, F, G, status))
     return out
+
+
+def evaluate_batch_into(problem, items, queue: str, index: int) -> None:
+    """Evaluate ``items`` on a Dask worker and put ``[index, result]`` on the scheduler's queue
+    ``queue`` (the result then outlives the worker)."""
+    from distributed import Queue
+    result = evaluate_batch(problem, items)
+    Queue(queue).put([index, [[list(key), list(F), list(G), status]
+                              for key, F, G, status in result]])
 
 
 def warm_worker() -> None:
@@ -121,11 +133,33 @@ class DaskCluster:
         self.client.run(warm_worker)
 
     def run(self, problem, batches: list) -> Iterator[list]:
-        from distributed import as_completed
-        futures = [self.client.submit(evaluate_batch, problem, b, pure=False, retries=RETRIES)
-                   for b in batches]
-        for fut in as_completed(futures):
-            yield fut.result()
+        """Each batch's result as it arrives. A task puts its result on a queue held by the
+        scheduler before it ends, so a worker that dies loses only the batch it was running
+        (results kept in a worker's memory would die with it, and be computed again)."""
+        from distributed import Queue
+        name = f"fin-search-{uuid.uuid4().hex}"
+        queue = Queue(name, client=self.client)
+        futures = {i: self.client.submit(evaluate_batch_into, problem, b, name, i, pure=False,
+                                         retries=RETRIES)
+                   for i, b in enumerate(batches)}
+        try:
+            while futures:
+                try:
+                    index, result = queue.get(timeout=0.5)
+                except (TimeoutError, asyncio.TimeoutError):
+                    for fut in futures.values():
+                        if fut.status == "error":
+                            raise FinValueError(f"a batch failed on the cluster: "
+                                                f"{fut.exception()!r}") from None
+                    continue
+                fut = futures.pop(index, None)
+                if fut is None:
+                    continue  # a batch whose worker died after putting its result: run twice
+                fut.release()
+                yield [(tuple(key), F, G, status) for key, F, G, status in result]
+        finally:
+            for fut in futures.values():
+                fut.release()
 
     def close(self) -> None:
         if self._own:
@@ -157,4 +191,4 @@ def wait_for_workers(client, n: int, timeout: float = 60.0) -> None:
 
 
 __all__ = ["InProcess", "LocalProcesses", "DaskCluster", "backend", "batched",
-           "evaluate_batch", "wait_for_workers", "Iterable"]
+           "evaluate_batch", "evaluate_batch_into", "wait_for_workers", "Iterable"]
