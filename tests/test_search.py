@@ -320,3 +320,43 @@ def test_cost_of_transport_on_local_processes_and_dask_gives_the_in_process_log(
                               (out / "front.csv").read_bytes())
     assert logs["loky"] == logs["here"] and logs["dask"] == logs["here"]
     assert len(logs["here"][0]) == 9
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_a_search_on_local_workers_and_it_resumes(tmp_path):
+    """Ctrl-C (SIGINT to the command's process group, as a terminal sends it) while two local
+    workers run batches: one line, exit 130, no worker left; the log keeps whole rows only, and
+    the same command resumes from it."""
+    import os
+    import signal
+    import time
+
+    out = tmp_path / "s"
+    args = [sys.executable, "-m", "fin_kinematics", "search", "--budget", "96", "--pop", "16",
+            "--workers", "2", "--seed", "4", "--no-winners", "--out", str(out)]
+    p = subprocess.Popen(args, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, start_new_session=True)
+    log = out / RESULTS
+    t0 = time.monotonic()
+    while not (log.is_file() and len(log.read_text().splitlines()) > 8):
+        assert p.poll() is None, p.communicate()
+        assert time.monotonic() - t0 < 120, "no rows logged in 120 s"
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130 and err == "fin-kinematics search: interrupted\n", err
+    def alive():  # the search's group, less the ended processes init has not reaped yet
+        ps = subprocess.run(["ps", "-o", "stat=,args=", "-g", str(p.pid)], capture_output=True,
+                            text=True).stdout.splitlines()
+        return [line for line in ps if not line.strip().startswith("Z")]
+    t0 = time.monotonic()
+    while alive() and time.monotonic() - t0 < 10:
+        time.sleep(0.1)
+    assert not alive(), f"processes left running in the search's group: {alive()}"
+    rows = list(csv.reader(open(log)))
+    assert all(len(r) == len(rows[0]) for r in rows)
+    kept = len(rows) - 1
+    assert 8 <= kept < 96 and not (out / "front.csv").exists()
+    again = subprocess.run(args, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    assert f"{96 - kept} evaluated now, {kept} read from" in again.stdout, again.stdout

@@ -50,6 +50,14 @@ def warm_worker() -> None:
     candidate.evaluate({}, PAPER_GAIT, 32)
 
 
+def local_worker() -> None:
+    """A local worker's start: it leaves Ctrl-C to the search (which ends the workers, so that
+    one line is all a Ctrl-C prints), then warms (:func:`warm_worker`)."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    warm_worker()
+
+
 def _pause(seconds: float) -> int:
     time.sleep(seconds)
     return os.getpid()
@@ -75,7 +83,7 @@ class LocalProcesses:
         from joblib.externals.loky import get_reusable_executor
         self.workers = workers
         self._get = lambda: get_reusable_executor(max_workers=workers, timeout=300,
-                                                  initializer=warm_worker)
+                                                  initializer=local_worker)
         self.restarts = 0
 
     def warm(self, seconds: float = 1.0) -> int:
@@ -97,14 +105,18 @@ class LocalProcesses:
             executor = self._get()
             futures = {executor.submit(evaluate_batch, problem, b): i for i, b in todo.items()}
             broken = False
-            for fut in as_completed(futures):
-                try:
-                    result = fut.result()
-                except BrokenProcessPool:
-                    broken = True
-                    continue
-                del todo[futures[fut]]
-                yield result
+            try:
+                for fut in as_completed(futures):
+                    try:
+                        result = fut.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        continue
+                    del todo[futures[fut]]
+                    yield result
+            except BaseException:  # Ctrl-C, or the search stopped early: no batch goes on
+                executor.shutdown(wait=True, kill_workers=True)
+                raise
             if not broken or not todo:
                 return
             self.restarts += 1
