@@ -1,6 +1,7 @@
 """What a search candidate costs and how the search scales, against baselines in the same run.
 
-    python benchmarks/search_speed.py [--variants 8] [--candidates 8] [--budget 32] [--growth 100,400,1600] [--json]
+    python benchmarks/search_speed.py [--variants 8] [--candidates 8] [--transport 3] [--budget 32]
+        [--engine-growth 500,2000,8000] [--growth 100,400,1600] [--json]
 
 1. Building a variant: ``Fin.from_parameters`` (no xacro) against today's ``fk.load(**params)``
    (renders the xacro, with the packaged inertials) and against the xacro render with the
@@ -9,12 +10,16 @@
    cold and warm. Target: >= 20x faster than ``fk.load``.
 2. One candidate of the default space: build, limits over a CPG cycle of 100 samples, inverse
    dynamics with water and the servos' power, in this process (one core). Target: <= 15 ms.
+   The same with the cost of transport as an objective (``--transport`` candidates that swim:
+   the two-fin robot built from the candidate, two gait periods from rest at 100 Hz in the blade
+   water), as a ratio to the plain candidate of the same run.
 3. Candidates per second of a short search (``--budget`` candidates of the default space) on 1
    and 2 local worker processes and on a Dask LocalCluster of 1 and 2 workers, and the parallel
    efficiency (rate with 2 / rate with 1; target >= 1.7 on an idle 2-core machine), beside what
    the machine gives two processes of a pure CPU loop (the ceiling on a shared machine).
 4. How the engine's own cost grows with the budget (the known-front problem, whose candidates
-   cost nothing): time and the process's peak memory at three budgets.
+   cost nothing; ``--engine-growth 500,2000,8000``, one process each): time and peak memory per
+   budget, their straight lines, and those at the largest budget checked against the smaller.
 5. How a search of real fin candidates grows (``--growth 100,400,1600``, one process each, the
    default space on thrust_per_W and thrust): time and peak memory per budget, the straight
    lines fitted through them and what they give at 10^5 candidates.
@@ -31,7 +36,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import sys
 import tempfile
 import time
@@ -43,10 +47,9 @@ import fin_kinematics as fk
 from fin_kinematics.description.generate import render_variant
 from fin_kinematics.description.parameters import resolve_parameters
 from fin_kinematics.fin import Fin
-from fin_kinematics.search.backends import DaskCluster, InProcess, LocalProcesses
+from fin_kinematics.search.backends import DaskCluster, LocalProcesses
 from fin_kinematics.search.candidate import FinProblem
 from fin_kinematics.search.engine import run_search
-from fin_kinematics.search.problems import KnownFront
 from fin_kinematics.search.space import read_space
 
 XACRO_ARGS = ("l0", "L1", "L2", "L5", "H3", "tip_chord", "ball_mount_angle")
@@ -133,6 +136,29 @@ def candidate_speed(n: int, rng) -> dict:
             **{f"{k}_ms": 1e3 * min(v) for k, v in parts.items()}}
 
 
+def transport_speed(n: int, rng, plain_ms: float) -> dict:
+    """``n`` candidates of the default space with the cost of transport as an objective, drawn
+    until ``n`` of them swim (a candidate that breaks a limit of its cycle is not swum): each
+    one's wall and CPU time and gait frequency, and the least against the plain candidate."""
+    from fin_kinematics.cli.search import swim_objectives
+    problem = FinProblem(read_space(), ("thrust_per_W", "cost_of_transport"), swim_objectives())
+    lo, hi = problem.bounds
+    cot = problem.objective_columns.index(
+        next(c for c in problem.objective_columns if c.startswith("cost_of_transport")))
+    rows = []
+    for _ in range(40 * n):
+        if len(rows) == n:
+            break
+        x = rng.uniform(lo, hi)
+        t, c = time.perf_counter(), time.process_time()
+        F, _, status = problem.evaluate(x)
+        wall, cpu = time.perf_counter() - t, time.process_time() - c
+        if status == "ok" and np.isfinite(F[cot]):
+            rows.append({"f_Hz": problem.si(x)[1]["f"], "ms": 1e3 * wall, "cpu_ms": 1e3 * cpu})
+    least = min((r["ms"] for r in rows), default=float("nan"))
+    return {"swum": rows, "least_ms": least, "over_plain": least / plain_ms}
+
+
 def _burn(n: int) -> int:
     s = 0
     for i in range(n):
@@ -186,19 +212,62 @@ def throughput(budget: int) -> dict:
     return out
 
 
-def engine_growth(budgets=(500, 2000, 8000)) -> list[dict]:
+_ENGINE_RUN = """
+import json, resource, sys, tempfile, time
+from pathlib import Path
+from fin_kinematics.search.backends import InProcess
+from fin_kinematics.search.engine import run_search
+from fin_kinematics.search.problems import KnownFront
+def rss_MB():  # the memory the process holds now (not its peak)
+    for line in open("/proc/self/status"):
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+n = int(sys.argv[1])
+before = rss_MB()
+with tempfile.TemporaryDirectory() as tmp:
+    t = time.perf_counter()
+    result = run_search(KnownFront(), budget=n, out=Path(tmp), backend=InProcess(), seed=0,
+                        pop_size=100)
+    s = time.perf_counter() - t
+    held = rss_MB()  # with the search's result (every row) still held
+    log_kB = (Path(tmp) / "results.csv").stat().st_size / 1024
+print(json.dumps({"budget": n, "s": s, "rss_MB": held, "rss_growth_MB": held - before,
+                  "peak_rss_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                  "rows": len(result.rows), "log_kB": log_kB}))
+"""
+
+
+def _line(rows, xkey: str, keys) -> dict:
+    """Least-squares lines ``a + b x`` of ``keys`` over ``rows`` and their worst residual."""
+    x = np.array([r[xkey] for r in rows], dtype=float)
+    fit = {}
+    for key in keys:
+        y = np.array([r[key] for r in rows], dtype=float)
+        b, a = np.polyfit(x, y, 1)
+        fit[key] = {"a": float(a), "b_per_candidate": float(b),
+                    "worst_relative_residual": float(np.abs((y - (a + b * x)) / y).max())}
+    return fit
+
+
+def engine_growth(budgets=(500, 2000, 8000)) -> dict:
+    """The engine alone (the known-front problem) at growing budgets, each in a fresh process:
+    time, peak RSS and the log's size; their lines through all budgets but the largest, and what
+    those lines foretell at the largest against what it measured."""
+    import subprocess
     rows = []
     for b in budgets:
-        with tempfile.TemporaryDirectory() as tmp:
-            before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-            t = time.perf_counter()
-            run_search(KnownFront(), budget=b, out=Path(tmp), backend=InProcess(), seed=0,
-                       pop_size=100)
-            rows.append({"budget": b, "s": time.perf_counter() - t,
-                         "peak_rss_MB": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-                         "peak_rss_growth_MB": (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-                                                - before) / 1024})
-    return rows
+        out = subprocess.run([sys.executable, "-c", _ENGINE_RUN, str(b)], capture_output=True,
+                             text=True, check=True)
+        rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+    res = {"rows": rows}
+    if len(rows) >= 3:
+        fit = _line(rows[:-1], "budget", ("s", "rss_MB"))
+        last = rows[-1]
+        res["fit_without_largest"] = fit
+        res["largest_over_foretold"] = {
+            k: last[k] / max(1e-12, f["a"] + f["b_per_candidate"] * last["budget"])
+            for k, f in fit.items()}
+    return res
 
 
 _GROWTH_RUN = """
@@ -234,15 +303,9 @@ def fin_growth(sizes=(100, 400, 1600), target: int = 100_000) -> dict:
         out = subprocess.run([sys.executable, "-c", _GROWTH_RUN, str(n)], capture_output=True,
                              text=True, check=True)
         rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
-    n = np.array([r["candidates"] for r in rows], dtype=float)
-    fit = {}
-    for key in ("s", "peak_rss_MB"):
-        y = np.array([r[key] for r in rows])
-        b, a = np.polyfit(n, y, 1)
-        resid = y - (a + b * n)
-        fit[key] = {"a": float(a), "b_per_candidate": float(b),
-                    "worst_relative_residual": float(np.abs(resid / y).max()),
-                    f"at_{target}": float(a + b * target)}
+    fit = _line(rows, "candidates", ("s", "peak_rss_MB"))
+    for f in fit.values():
+        f[f"at_{target}"] = f["a"] + f["b_per_candidate"] * target
     return {"rows": rows, "fit": fit, "target": target}
 
 
@@ -250,7 +313,11 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variants", type=int, default=8)
     ap.add_argument("--candidates", type=int, default=8)
+    ap.add_argument("--transport", type=int, default=3,
+                    help="candidates that swim, with the cost of transport (0 skips them)")
     ap.add_argument("--budget", type=int, default=32)
+    ap.add_argument("--engine-growth", default="500,2000,8000",
+                    help="budgets of the engine alone ('' skips it)")
     ap.add_argument("--skip-scaling", action="store_true")
     ap.add_argument("--growth", default="100,400,1600",
                     help="budgets of real fin candidates for the growth fit ('' skips it)")
@@ -260,9 +327,13 @@ def main(argv=None) -> int:
     res = {"load_average_before": os.getloadavg()}
     res["build"] = build_speed(args.variants, rng)
     res["candidate"] = candidate_speed(args.candidates, rng)
+    if args.transport:
+        res["transport"] = transport_speed(args.transport, rng, res["candidate"]["candidate_ms"])
     if not args.skip_scaling:
         res["throughput_candidates_per_s"] = throughput(args.budget)
-        res["engine_growth"] = engine_growth()
+    if args.engine_growth:
+        res["engine_growth"] = engine_growth(tuple(int(v) for v in
+                                                   args.engine_growth.split(",")))
     if args.growth:
         res["fin_growth"] = fin_growth(tuple(int(v) for v in args.growth.split(",")))
     res["load_average_after"] = os.getloadavg()
@@ -290,9 +361,27 @@ def main(argv=None) -> int:
               f"2 {t['dask_2']:.1f} (x{t['efficiency_dask']:.2f}); target x1.7 idle; the "
               f"machine itself gives 2 processes x{t['machine_2_over_1']:.2f} of 1 (a pure CPU "
               f"loop)")
-        for g in res["engine_growth"]:
-            print(f"engine alone, {g['budget']} candidates: {g['s']:.2f} s, peak RSS "
-                  f"{g['peak_rss_MB']:.0f} MB")
+    if "transport" in res:
+        t = res["transport"]
+        for r in t["swum"]:
+            print(f"a candidate with the cost of transport, f = {r['f_Hz']:.2f} Hz: "
+                  f"{r['ms']:.0f} ms wall, {r['cpu_ms']:.0f} ms CPU")
+        print(f"least with the cost of transport: x{t['over_plain']:.0f} the plain candidate")
+    if "engine_growth" in res:
+        g = res["engine_growth"]
+        for r in g["rows"]:
+            print(f"engine alone, {r['budget']} candidates: {r['s']:.2f} s "
+                  f"({1e3 * r['s'] / r['budget']:.3f} ms each), RSS {r['rss_MB']:.0f} MB with "
+                  f"its rows held (+{r['rss_growth_MB']:.1f} MB in the run, "
+                  f"{1e3 * r['rss_growth_MB'] / r['budget']:.2f} kB a candidate; peak "
+                  f"{r['peak_rss_MB']:.0f} MB), log {r['log_kB']:.0f} kB")
+        if "fit_without_largest" in g:
+            f, q = g["fit_without_largest"], g["largest_over_foretold"]
+            print(f"lines through the smaller budgets: {f['s']['a']:.2f} s + "
+                  f"{1e3 * f['s']['b_per_candidate']:.3f} ms x n, RSS {f['rss_MB']['a']:.0f} "
+                  f"MB + {1e3 * f['rss_MB']['b_per_candidate']:.2f} kB x n; the "
+                  f"largest budget measured x{q['s']:.2f} (time) and "
+                  f"x{q['rss_MB']:.2f} (memory) what they foretell")
     if "fin_growth" in res:
         g = res["fin_growth"]
         for r in g["rows"]:
