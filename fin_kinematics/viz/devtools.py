@@ -11,7 +11,6 @@ a websocket open, so the budget may never expire.
 from __future__ import annotations
 
 import base64
-import fcntl
 import json
 import os
 import select
@@ -38,6 +37,7 @@ class DevTools:
     (a ``time.monotonic()`` value) and raises :class:`DevToolsError` past it."""
 
     def __init__(self, exe: str, flags: list[str], deadline: float):
+        import fcntl  # POSIX: the pipe's descriptors are inherited by number
         self.deadline = deadline
         to_r, to_w = os.pipe()
         from_r, from_w = os.pipe()
