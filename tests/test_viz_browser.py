@@ -78,20 +78,31 @@ def test_the_fin_is_drawn_where_the_camera_puts_it(fin, tmp_path):
 
 @pytest.mark.slow
 def test_the_offline_animation_plays(tmp_path):
+    """Pictures of the page at four moments over its 6.6 s motion: the fin is in each, and
+    where it is changes. The moment the motion starts on Chromium's virtual clock varies from
+    one load to the next (two pictures at the same virtual time differed by 1.5 to 2.3 % of
+    their pixels), so no single pair is compared: across moments 1.5 s apart, spanning most of
+    the cycle, the fin must move."""
     w, h = 900, 600
     page = tmp_path / "scenario2.html"
     out = _cli("animate", "--scenario", "2", "--out", str(page))
     assert out.returncode == 0, out.stderr
-    early = _png(screenshot(page, tmp_path / "t1.png", size=(w, h), virtual_time=1000))
-    late = _png(screenshot(page, tmp_path / "t3.png", size=(w, h), virtual_time=3000))
-    changed = np.abs(early.astype(int) - late.astype(int)).max(axis=2) > 40
-    fg_early, fg_late = foreground(early), foreground(late)
-    print(f"\nanimation: fin pixels {fg_early.mean():.1%} at 1 s and {fg_late.mean():.1%} at 3 s; "
-          f"{changed.mean():.2%} of the pixels changed between them")
-    assert fg_early.mean() > 0.03 and fg_late.mean() > 0.03
-    assert changed.mean() > 0.01
-    # what changed is the fin moving, not the page: the control bar and the corners stay put
-    assert not changed[:, :8].any() and not changed[-8:, :].any()
+    moments = (1000, 2500, 4000, 5500)
+    shots = [_png(screenshot(page, tmp_path / f"t{t}.png", size=(w, h), virtual_time=t))
+             for t in moments]
+    for shot in shots:
+        assert foreground(shot).mean() > 0.03
+    changes = []
+    for i in range(len(shots)):
+        for j in range(i + 1, len(shots)):
+            changed = np.abs(shots[i].astype(int) - shots[j].astype(int)).max(axis=2) > 40
+            # what changed is the fin moving, not the page: the control bar's side and the
+            # bottom stay put
+            assert not changed[:, :8].any() and not changed[-8:, :].any()
+            changes.append(changed.mean())
+    print(f"\nanimation: {', '.join(f'{c:.2%}' for c in changes)} of the pixels changed "
+          f"between pairs of moments {moments} ms")
+    assert max(changes) > 0.01
 
 
 def test_the_live_viewer_draws_the_fin(fin, tmp_path):
