@@ -20,14 +20,18 @@ def _png_bytes() -> bytes:
             + chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
 
 
-def _browser(tmp_path, body: str) -> str:
-    """A stand-in for Chromium: finds --screenshot=PATH among its arguments, runs ``body``."""
+def _executable(tmp_path, text: str) -> str:
     exe = tmp_path / "fake-chromium"
-    exe.write_text("#!/usr/bin/env python3\nimport sys, time\n"
-                   "out = next(a.split('=', 1)[1] for a in sys.argv if a.startswith('--screenshot='))\n"
-                   + body)
+    exe.write_text(text)
     exe.chmod(exe.stat().st_mode | stat.S_IXUSR)
     return str(exe)
+
+
+def _browser(tmp_path, body: str) -> str:
+    """A stand-in for Chromium: finds --screenshot=PATH among its arguments, runs ``body``."""
+    return _executable(tmp_path, "#!/usr/bin/env python3\nimport sys, time\n"
+                       "out = next(a.split('=', 1)[1] for a in sys.argv "
+                       "if a.startswith('--screenshot='))\n" + body)
 
 
 @pytest.fixture
@@ -103,10 +107,7 @@ while True:
 
 
 def _devtools_browser(tmp_path, hang: bool) -> str:
-    exe = tmp_path / "fake-chromium"
-    exe.write_text(_DEVTOOLS.format(png=_png_bytes(), hang=hang))
-    exe.chmod(exe.stat().st_mode | stat.S_IXUSR)
-    return str(exe)
+    return _executable(tmp_path, _DEVTOOLS.format(png=_png_bytes(), hang=hang))
 
 
 def test_a_live_page_is_pictured_over_the_devtools_pipe(tmp_path, monkeypatch):

@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 
 from ..errors import FinError, FinValueError
-from .devtools import DevToolsError, capture
+from .devtools import DevToolsError, DevToolsTimeout, capture
 
 #: Flags for a headless, offline, GPU-less Chromium. No host name resolves (only 127.0.0.1 is
 #: reachable, for the live viewer): neither a page nor Chromium's own services reach the network.
@@ -116,21 +116,19 @@ def screenshot(page: str | Path, out: str | Path, *, size: tuple[int, int] = (12
     out.parent.mkdir(parents=True, exist_ok=True)
     if out.exists():
         out.unlink()
-    if target is page:
-        with tempfile.TemporaryDirectory(prefix="fin-chromium-") as profile:
-            flags = [*FLAGS, f"--user-data-dir={profile}", f"--window-size={w},{h}",
-                     *extra_flags]
-            try:
-                return capture(exe, flags, page, out, (w, h), MESHCAT_DRAWN, timeout)
-            except DevToolsError as e:
-                if "time ran out" in str(e):
-                    raise BrowserError(f"Chromium took longer than {timeout:g} s on {page} and "
-                                       f"wrote no picture") from None
-                raise BrowserError(f"Chromium wrote no picture of {page}: {e}") from None
     with tempfile.TemporaryDirectory(prefix="fin-chromium-") as profile:
-        cmd = [exe, *FLAGS, f"--user-data-dir={profile}", f"--window-size={w},{h}",
-               f"--virtual-time-budget={virtual_time}", f"--screenshot={out}", *extra_flags,
-               target]
+        flags = [*FLAGS, f"--user-data-dir={profile}", f"--window-size={w},{h}"]
+        if target is page:  # a live viewer
+            try:
+                return capture(exe, [*flags, *extra_flags], page, out, (w, h), MESHCAT_DRAWN,
+                               timeout)
+            except DevToolsTimeout:
+                raise BrowserError(f"Chromium took longer than {timeout:g} s on {page} and "
+                                   f"wrote no picture") from None
+            except DevToolsError as e:
+                raise BrowserError(f"Chromium wrote no picture of {page}: {e}") from None
+        cmd = [exe, *flags, f"--virtual-time-budget={virtual_time}", f"--screenshot={out}",
+               *extra_flags, target]
         try:
             run = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True,
                                  timeout=timeout)

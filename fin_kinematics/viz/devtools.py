@@ -32,6 +32,10 @@ class DevToolsError(RuntimeError):
     """Chromium's reply was an error, it closed the pipe, or the time ran out."""
 
 
+class DevToolsTimeout(DevToolsError):
+    """The deadline passed before Chromium answered."""
+
+
 class DevTools:
     """One headless Chromium and its pipe; every call waits at most until ``deadline``
     (a ``time.monotonic()`` value) and raises :class:`DevToolsError` past it."""
@@ -63,14 +67,14 @@ class DevTools:
     def _left(self) -> float:
         left = self.deadline - time.monotonic()
         if left <= 0:
-            raise DevToolsError("time ran out")
+            raise DevToolsTimeout("time ran out")
         return left
 
     def _receive(self) -> dict:
         while b"\0" not in self._buffer:
             ready, _, _ = select.select([self._in], [], [], self._left())
             if not ready:
-                raise DevToolsError("time ran out")
+                raise DevToolsTimeout("time ran out")
             chunk = os.read(self._in, 1 << 20)
             if not chunk:
                 raise DevToolsError(f"Chromium closed its pipe (status {self.proc.poll()})")
@@ -88,7 +92,7 @@ class DevTools:
         while data:
             _, ready, _ = select.select([], [self._out], [], self._left())
             if not ready:
-                raise DevToolsError("time ran out")
+                raise DevToolsTimeout("time ran out")
             data = data[os.write(self._out, data):]
         while True:
             reply = self._receive()
