@@ -237,6 +237,18 @@ print(json.dumps({"budget": n, "s": s, "rss_MB": held, "rss_growth_MB": held - b
 """
 
 
+def _fresh_runs(script: str, sizes) -> list[dict]:
+    """``script`` run in a fresh Python process per size (its own peak memory): the JSON each
+    prints last."""
+    import subprocess
+    rows = []
+    for n in sizes:
+        out = subprocess.run([sys.executable, "-c", script, str(n)], capture_output=True,
+                             text=True, check=True)
+        rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+    return rows
+
+
 def _line(rows, xkey: str, keys) -> dict:
     """Least-squares lines ``a + b x`` of ``keys`` over ``rows`` and their worst residual."""
     x = np.array([r[xkey] for r in rows], dtype=float)
@@ -253,12 +265,7 @@ def engine_growth(budgets=(500, 2000, 8000)) -> dict:
     """The engine alone (the known-front problem) at growing budgets, each in a fresh process:
     time, peak RSS and the log's size; their lines through all budgets but the largest, and what
     those lines foretell at the largest against what it measured."""
-    import subprocess
-    rows = []
-    for b in budgets:
-        out = subprocess.run([sys.executable, "-c", _ENGINE_RUN, str(b)], capture_output=True,
-                             text=True, check=True)
-        rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+    rows = _fresh_runs(_ENGINE_RUN, budgets)
     res = {"rows": rows}
     if len(rows) >= 3:
         fit = _line(rows[:-1], "budget", ("s", "rss_MB"))
@@ -297,12 +304,7 @@ def fin_growth(sizes=(100, 400, 1600), target: int = 100_000) -> dict:
     """A search of real fin candidates (the default space, thrust_per_W and thrust, in one
     process) at growing budgets, each in a fresh process (its own peak memory): time and peak
     RSS, their least-squares lines a + b n, and those lines at ``target`` candidates."""
-    import subprocess
-    rows = []
-    for n in sizes:
-        out = subprocess.run([sys.executable, "-c", _GROWTH_RUN, str(n)], capture_output=True,
-                             text=True, check=True)
-        rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
+    rows = _fresh_runs(_GROWTH_RUN, sizes)
     fit = _line(rows, "candidates", ("s", "peak_rss_MB"))
     for f in fit.values():
         f[f"at_{target}"] = f["a"] + f["b_per_candidate"] * target
